@@ -1,0 +1,11 @@
+//! One module per subcommand: clap arguments and a `run` that drives the library.
+pub mod canon;
+pub mod check;
+pub mod dexterity;
+pub mod distribute;
+pub mod enumerate;
+pub mod info;
+pub mod merge;
+pub mod optimize;
+pub mod simulate;
+pub mod synth;

@@ -1,0 +1,40 @@
+//! Mapping of library errors to a one-line message and an exit code.
+
+use tendon_core::TendonError;
+
+/// A failed command: the message for stderr and the process exit code.
+#[derive(Debug)]
+pub struct CliError {
+    /// One line, without the `tendon:` prefix.
+    pub message: String,
+    /// Exit code (2 for bad input or a failed task).
+    pub code: i32,
+}
+
+impl CliError {
+    /// A usage or input problem (exit code 2).
+    pub fn input(message: impl Into<String>) -> Self {
+        CliError {
+            message: message.into(),
+            code: 2,
+        }
+    }
+}
+
+impl From<TendonError> for CliError {
+    fn from(e: TendonError) -> Self {
+        CliError::input(e.to_string())
+    }
+}
+
+impl From<std::io::Error> for CliError {
+    fn from(e: std::io::Error) -> Self {
+        CliError::input(e.to_string())
+    }
+}
+
+impl From<serde_json::Error> for CliError {
+    fn from(e: serde_json::Error) -> Self {
+        CliError::input(format!("JSON: {e}"))
+    }
+}

@@ -1,0 +1,74 @@
+//! `tendon`: the command-line driver of tendon-core and tendon-synth. Parsing and formatting only;
+//! every computation lives in the library crates. Exit status: 0 on success (whatever the verdict),
+//! 2 on bad input or a failed task, with a one-line message on stderr.
+
+mod cmd;
+mod failure;
+mod output;
+mod progress;
+
+use clap::{Parser, Subcommand};
+use failure::CliError;
+
+/// Analysis and synthesis of open-ended tendon routings.
+#[derive(Debug, Parser)]
+#[command(name = "tendon", version, about, long_about = None)]
+struct Cli {
+    /// No progress bars or notes on stderr.
+    #[arg(long, short, global = true)]
+    quiet: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Options shared by every subcommand.
+#[derive(Debug, Clone, Copy)]
+pub struct Global {
+    /// `--quiet` was given.
+    pub quiet: bool,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Feasibility verdict, rank, margin and passive tendons of a structure matrix.
+    Check(cmd::check::Args),
+    /// Canonical form (Ludvig Algorithm 3) of a normalized structure matrix.
+    Canon(cmd::canon::Args),
+    /// Number analysis (Ludvig 5.3) for n joints: tendon and pulley bounds.
+    Info(cmd::info::Args),
+    /// Enumerate the non-isomorphic feasible structures (Algorithm 4, steps 1-3).
+    Enumerate(cmd::enumerate::Args),
+    /// Merge the outputs or counts of `enumerate --shard` runs.
+    Merge(cmd::merge::Args),
+    /// Synthesize, rank and report routings (Algorithm 4, all steps).
+    Synth(cmd::synth::Args),
+    /// Tendon forces for given joint torques (inverse torque task).
+    Distribute(cmd::distribute::Args),
+    /// Unilateral dexterity UD1/UF1 of a structure matrix or the spherical mechanism.
+    Dexterity(cmd::dexterity::Args),
+    /// Solve a tension-optimization problem (Gabiccini et al.) from a JSON file.
+    Optimize(cmd::optimize::Args),
+    /// Simulate the three-finger hand and write an MCAP log and plots.
+    Simulate(cmd::simulate::Args),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let global = Global { quiet: cli.quiet };
+    let result = match &cli.command {
+        Command::Check(a) => cmd::check::run(a, global),
+        Command::Canon(a) => cmd::canon::run(a, global),
+        Command::Info(a) => cmd::info::run(a, global),
+        Command::Enumerate(a) => cmd::enumerate::run(a, global),
+        Command::Merge(a) => cmd::merge::run(a, global),
+        Command::Synth(a) => cmd::synth::run(a, global),
+        Command::Distribute(a) => cmd::distribute::run(a, global),
+        Command::Dexterity(a) => cmd::dexterity::run(a, global),
+        Command::Optimize(a) => cmd::optimize::run(a, global),
+        Command::Simulate(a) => cmd::simulate::run(a, global),
+    };
+    if let Err(CliError { message, code }) = result {
+        eprintln!("tendon: {message}");
+        std::process::exit(code);
+    }
+}

@@ -1,0 +1,18 @@
+//! # tendon-core
+//!
+//! The analysis core of `tendon`: structure matrices of open-ended tendon transmissions
+//! (Ludvig 1997/98), their feasibility (LP and exact), canonical forms, number analysis,
+//! inverse torque and position tasks, unilateral dexterity (Kurtz & Hayward 1995), the general
+//! tendon/contact model and the dynamic tension optimizer (Gabiccini, Branchetti & Bicchi 2011),
+//! and the hand simulation built on it.
+//!
+//! Conventions: SI units; a structure matrix `A` is m×n (rows = tendons, columns = joints),
+//! `φ̇ = A q̇`, `τ = Aᵀ f`, `f ≥ 0`.
+
+pub mod conic;
+pub mod error;
+pub mod io;
+pub mod matrix;
+
+pub use error::{Result, TendonError};
+pub use matrix::{NormalizedMatrix, StructureMatrix};

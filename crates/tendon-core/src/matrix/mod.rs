@@ -1,0 +1,251 @@
+//! Structure matrices (Ludvig 1997/98, section 4): `A` is m×n, row j = tendon j, column i = joint i.
+//! `φ̇ = A q̇` (eq 9), `τ = Aᵀ f` (eq 10), tendon forces `f ≥ 0`.
+//!
+//! [`StructureMatrix`] holds real entries (signed pulley radii in metres, or ±1/0 for a normalized
+//! structure); [`NormalizedMatrix`] holds entries in {-1, 0, 1} as `i8` for exact integer arithmetic.
+
+mod normalized;
+mod parse;
+mod warnings;
+
+pub use normalized::NormalizedMatrix;
+pub use parse::{parse_str, read_path};
+pub use warnings::{MatrixWarning, warnings};
+
+use crate::error::{Result, TendonError};
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+/// A general structure matrix with optional names; the JSON form is
+/// `{"matrix": [[1,-1,0], ...], "name": ..., "joint_names": [...], "tendon_names": [...]}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "MatrixDoc", into = "MatrixDoc")]
+pub struct StructureMatrix {
+    m: usize,
+    n: usize,
+    /// Row-major entries, `m * n` of them.
+    data: Vec<f64>,
+    /// Optional name of the structure.
+    pub name: Option<String>,
+    /// Optional joint names (n of them).
+    pub joint_names: Option<Vec<String>>,
+    /// Optional tendon names (m of them).
+    pub tendon_names: Option<Vec<String>>,
+}
+
+/// The serde document of a [`StructureMatrix`] (the JSON input/output schema).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct MatrixDoc {
+    /// Rows = tendons, columns = joints.
+    pub matrix: Vec<Vec<f64>>,
+    /// Optional name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Optional joint names.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_names: Option<Vec<String>>,
+    /// Optional tendon names.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tendon_names: Option<Vec<String>>,
+}
+
+impl TryFrom<MatrixDoc> for StructureMatrix {
+    type Error = TendonError;
+    fn try_from(doc: MatrixDoc) -> Result<Self> {
+        let mut a = StructureMatrix::from_rows_named(&doc.matrix, "<input>")?;
+        a.name = doc.name;
+        a.set_joint_names(doc.joint_names)?;
+        a.set_tendon_names(doc.tendon_names)?;
+        Ok(a)
+    }
+}
+
+impl From<StructureMatrix> for MatrixDoc {
+    fn from(a: StructureMatrix) -> Self {
+        MatrixDoc {
+            matrix: a.to_rows(),
+            name: a.name,
+            joint_names: a.joint_names,
+            tendon_names: a.tendon_names,
+        }
+    }
+}
+
+impl StructureMatrix {
+    /// Builds from rows (tendons) of equal length; rejects empty, ragged and non-finite input.
+    pub fn from_rows(rows: &[Vec<f64>]) -> Result<Self> {
+        Self::from_rows_named(rows, "<input>")
+    }
+
+    /// As [`from_rows`](Self::from_rows), naming `source_name` in error messages.
+    pub fn from_rows_named(rows: &[Vec<f64>], source_name: &str) -> Result<Self> {
+        if rows.is_empty() {
+            return Err(TendonError::Empty {
+                source_name: source_name.into(),
+                message: "no rows (tendons)".into(),
+            });
+        }
+        let n = rows[0].len();
+        if n == 0 {
+            return Err(TendonError::Empty {
+                source_name: source_name.into(),
+                message: "row 1 has no entries (joints)".into(),
+            });
+        }
+        let mut data = Vec::with_capacity(rows.len() * n);
+        for (j, row) in rows.iter().enumerate() {
+            if row.len() != n {
+                return Err(TendonError::Ragged {
+                    source_name: source_name.into(),
+                    row: j + 1,
+                    expected: n,
+                    found: row.len(),
+                });
+            }
+            for (i, &v) in row.iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(TendonError::NonFinite {
+                        source_name: source_name.into(),
+                        row: j + 1,
+                        col: i + 1,
+                        value: format!("{v}"),
+                    });
+                }
+                data.push(v);
+            }
+        }
+        Ok(StructureMatrix {
+            m: rows.len(),
+            n,
+            data,
+            name: None,
+            joint_names: None,
+            tendon_names: None,
+        })
+    }
+
+    /// Builds from an nalgebra matrix (m×n), rejecting empty and non-finite input.
+    pub fn from_dmatrix(a: &DMatrix<f64>) -> Result<Self> {
+        let rows: Vec<Vec<f64>> = a.row_iter().map(|r| r.iter().copied().collect()).collect();
+        Self::from_rows(&rows)
+    }
+
+    /// Number of tendons (rows).
+    pub fn m(&self) -> usize {
+        self.m
+    }
+
+    /// Number of joints (columns).
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Entry of tendon `j`, joint `i` (0-based).
+    pub fn get(&self, j: usize, i: usize) -> f64 {
+        self.data[j * self.n + i]
+    }
+
+    /// Row `j` (tendon j) as a slice.
+    pub fn row(&self, j: usize) -> &[f64] {
+        &self.data[j * self.n..(j + 1) * self.n]
+    }
+
+    /// The rows as nested vectors.
+    pub fn to_rows(&self) -> Vec<Vec<f64>> {
+        (0..self.m).map(|j| self.row(j).to_vec()).collect()
+    }
+
+    /// The matrix as nalgebra `DMatrix` (m×n).
+    pub fn to_dmatrix(&self) -> DMatrix<f64> {
+        DMatrix::from_row_slice(self.m, self.n, &self.data)
+    }
+
+    /// True when every entry is -1, 0 or 1.
+    pub fn is_normalized(&self) -> bool {
+        self.data.iter().all(|&v| v == 0.0 || v == 1.0 || v == -1.0)
+    }
+
+    /// The normalized form, or [`TendonError::NotNormalized`] naming the first entry outside {-1,0,1}.
+    pub fn to_normalized(&self) -> Result<NormalizedMatrix> {
+        self.to_normalized_named("<input>")
+    }
+
+    /// As [`to_normalized`](Self::to_normalized), naming `source_name` in the error.
+    pub fn to_normalized_named(&self, source_name: &str) -> Result<NormalizedMatrix> {
+        let mut entries = Vec::with_capacity(self.data.len());
+        for (k, &v) in self.data.iter().enumerate() {
+            let e = if v == 0.0 {
+                0
+            } else if v == 1.0 {
+                1
+            } else if v == -1.0 {
+                -1
+            } else {
+                return Err(TendonError::NotNormalized {
+                    source_name: source_name.into(),
+                    row: k / self.n + 1,
+                    col: k % self.n + 1,
+                    value: v,
+                });
+            };
+            entries.push(e);
+        }
+        NormalizedMatrix::new(self.m, self.n, entries)
+    }
+
+    /// The sign pattern `sign(A)` as a normalized matrix (the schematic structure of a real `A`).
+    pub fn sign_pattern(&self) -> NormalizedMatrix {
+        let entries = self
+            .data
+            .iter()
+            .map(|&v| {
+                if v > 0.0 {
+                    1
+                } else if v < 0.0 {
+                    -1
+                } else {
+                    0
+                }
+            })
+            .collect();
+        NormalizedMatrix::new(self.m, self.n, entries).expect("shape is valid by construction")
+    }
+
+    /// Sets joint names, checking there are n of them.
+    pub fn set_joint_names(&mut self, names: Option<Vec<String>>) -> Result<()> {
+        check_names(&names, self.n, "joint_names")?;
+        self.joint_names = names;
+        Ok(())
+    }
+
+    /// Sets tendon names, checking there are m of them.
+    pub fn set_tendon_names(&mut self, names: Option<Vec<String>>) -> Result<()> {
+        check_names(&names, self.m, "tendon_names")?;
+        self.tendon_names = names;
+        Ok(())
+    }
+}
+
+fn check_names(names: &Option<Vec<String>>, expected: usize, what: &str) -> Result<()> {
+    match names {
+        Some(v) if v.len() != expected => Err(TendonError::Dimension {
+            what: what.into(),
+            expected,
+            found: v.len(),
+        }),
+        _ => Ok(()),
+    }
+}
+
+impl From<&NormalizedMatrix> for StructureMatrix {
+    fn from(a: &NormalizedMatrix) -> Self {
+        StructureMatrix {
+            m: a.m(),
+            n: a.n(),
+            data: a.entries().iter().map(|&e| f64::from(e)).collect(),
+            name: None,
+            joint_names: None,
+            tendon_names: None,
+        }
+    }
+}

@@ -1,0 +1,205 @@
+//! Reading structure matrices: JSON (`{"matrix": [[...]], ...}` or a bare `[[...]]`) and a plain
+//! text form, one tendon per line, either numbers (`1 -1 0`, commas allowed) or a sign string
+//! (`+-0`). `#` starts a comment; blank lines are skipped. The path `-` reads stdin.
+
+use super::{MatrixDoc, StructureMatrix};
+use crate::error::{Result, TendonError};
+use std::io::Read;
+
+/// Parses `text` (JSON or the text form); `source_name` is used in error messages.
+pub fn parse_str(text: &str, source_name: &str) -> Result<StructureMatrix> {
+    let trimmed = text.trim_start();
+    if trimmed.starts_with('{') || trimmed.starts_with('[') {
+        parse_json(trimmed, source_name)
+    } else {
+        parse_text(text, source_name)
+    }
+}
+
+/// Reads and parses the file at `path`; `-` reads stdin.
+pub fn read_path(path: &str) -> Result<StructureMatrix> {
+    let (text, name) = if path == "-" {
+        let mut s = String::new();
+        std::io::stdin()
+            .read_to_string(&mut s)
+            .map_err(|e| TendonError::Io {
+                path: "<stdin>".into(),
+                message: e.to_string(),
+            })?;
+        (s, "<stdin>".to_string())
+    } else {
+        let s = std::fs::read_to_string(path).map_err(|e| TendonError::Io {
+            path: path.into(),
+            message: e.to_string(),
+        })?;
+        (s, path.to_string())
+    };
+    parse_str(&text, &name)
+}
+
+fn parse_json(text: &str, source_name: &str) -> Result<StructureMatrix> {
+    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| TendonError::Parse {
+        source_name: source_name.into(),
+        line: e.line(),
+        message: format!("invalid JSON: {e}"),
+    })?;
+    let doc_value = if value.is_array() {
+        serde_json::json!({ "matrix": value })
+    } else {
+        value
+    };
+    let raw_rows = doc_value
+        .get("matrix")
+        .ok_or_else(|| TendonError::Parse {
+            source_name: source_name.into(),
+            line: 0,
+            message: "missing key \"matrix\" (expected {\"matrix\": [[...], ...]})".into(),
+        })?
+        .as_array()
+        .ok_or_else(|| TendonError::Parse {
+            source_name: source_name.into(),
+            line: 0,
+            message: "\"matrix\" must be a list of rows".into(),
+        })?;
+    let mut rows = Vec::with_capacity(raw_rows.len());
+    for (j, r) in raw_rows.iter().enumerate() {
+        let r = r.as_array().ok_or_else(|| TendonError::Parse {
+            source_name: source_name.into(),
+            line: 0,
+            message: format!("row {} is not a list of numbers", j + 1),
+        })?;
+        let mut row = Vec::with_capacity(r.len());
+        for (i, v) in r.iter().enumerate() {
+            row.push(json_number(v).ok_or_else(|| TendonError::Parse {
+                source_name: source_name.into(),
+                line: 0,
+                message: format!("row {}, column {}: {} is not a number", j + 1, i + 1, v),
+            })?);
+        }
+        rows.push(row);
+    }
+    let mut a = StructureMatrix::from_rows_named(&rows, source_name)?;
+    let names: MatrixDoc = serde_json::from_value(serde_json::json!({
+        "matrix": [],
+        "name": doc_value.get("name"),
+        "joint_names": doc_value.get("joint_names"),
+        "tendon_names": doc_value.get("tendon_names"),
+    }))
+    .map_err(|e| TendonError::Parse {
+        source_name: source_name.into(),
+        line: 0,
+        message: format!("bad name fields: {e}"),
+    })?;
+    a.name = names.name;
+    a.set_joint_names(names.joint_names)?;
+    a.set_tendon_names(names.tendon_names)?;
+    Ok(a)
+}
+
+/// JSON numbers, plus the strings "NaN", "inf", "-inf" so that non-finite input is reported as such.
+fn json_number(v: &serde_json::Value) -> Option<f64> {
+    match v {
+        serde_json::Value::Number(x) => x.as_f64(),
+        serde_json::Value::String(s) => match s.trim().to_ascii_lowercase().as_str() {
+            "nan" => Some(f64::NAN),
+            "inf" | "+inf" | "infinity" => Some(f64::INFINITY),
+            "-inf" | "-infinity" => Some(f64::NEG_INFINITY),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+fn parse_text(text: &str, source_name: &str) -> Result<StructureMatrix> {
+    let mut rows = Vec::new();
+    for (lineno, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let row = if is_sign_string(line) {
+            line.chars()
+                .filter(|c| !c.is_whitespace())
+                .map(|c| match c {
+                    '+' => 1.0,
+                    '-' => -1.0,
+                    _ => 0.0,
+                })
+                .collect()
+        } else {
+            let mut row = Vec::new();
+            for tok in line.split(|c: char| c.is_whitespace() || c == ',' || c == ';') {
+                if tok.is_empty() {
+                    continue;
+                }
+                let v: f64 = tok.parse().map_err(|_| TendonError::Parse {
+                    source_name: source_name.into(),
+                    line: lineno + 1,
+                    message: format!(
+                        "'{tok}' is neither a number nor a sign string of '+', '-', '0'"
+                    ),
+                })?;
+                row.push(v);
+            }
+            row
+        };
+        rows.push(row);
+    }
+    StructureMatrix::from_rows_named(&rows, source_name)
+}
+
+/// A sign string is made only of `+`, `-`, `0` and has at least one `+` or two characters
+/// (so that a lone `-1` or `0` still reads as a number).
+fn is_sign_string(line: &str) -> bool {
+    let compact: String = line.chars().filter(|c| !c.is_whitespace()).collect();
+    !compact.is_empty()
+        && compact.chars().all(|c| matches!(c, '+' | '-' | '0'))
+        && (compact.contains('+')
+            || compact.chars().filter(|&c| c == '-').count() > 1
+            || compact == "-")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_json_text_and_sign_strings_alike() {
+        let a = parse_str(r#"{"matrix": [[1,-1,0],[0,1,1]]}"#, "a").unwrap();
+        let b = parse_str("1 -1 0\n0, 1, 1\n", "b").unwrap();
+        let c = parse_str("# comment\n+-0\n0++\n", "c").unwrap();
+        assert_eq!(a.to_rows(), b.to_rows());
+        assert_eq!(a.to_rows(), c.to_rows());
+        assert_eq!(a.m(), 2);
+        assert_eq!(a.n(), 3);
+    }
+
+    #[test]
+    fn errors_name_row_and_value() {
+        let e = parse_str("1 0\n1 0 1\n", "f.txt").unwrap_err();
+        assert_eq!(e.to_string(), "f.txt: row 2 has 3 entries but row 1 has 2");
+        let e = parse_str(r#"{"matrix": [[1, "NaN"]]}"#, "g.json").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("row 1, column 2: value NaN is not finite")
+        );
+        let e = parse_str("1 x\n", "h").unwrap_err();
+        assert!(e.to_string().starts_with("h:1: 'x'"));
+        let e = parse_str("  \n# only a comment\n", "e").unwrap_err();
+        assert!(matches!(e, TendonError::Empty { .. }));
+        let e = parse_str("1 2\n", "n")
+            .unwrap()
+            .to_normalized_named("n")
+            .unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("row 1, column 2: value 2 is not in {-1, 0, 1}")
+        );
+    }
+
+    #[test]
+    fn names_must_match_the_shape() {
+        let e = parse_str(r#"{"matrix": [[1,-1]], "joint_names": ["a"]}"#, "x").unwrap_err();
+        assert!(matches!(e, TendonError::Dimension { .. }));
+    }
+}

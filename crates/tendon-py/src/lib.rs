@@ -1,0 +1,29 @@
+//! Python bindings of `tendon`: a thin pyo3 layer over tendon-core and tendon-synth.
+//! Each module registers the functions and classes of one capability.
+
+mod convert;
+
+mod canonical;
+mod dexterity;
+mod distribute;
+mod enumerate;
+mod feasibility;
+mod optimize;
+mod simulate;
+mod synth;
+
+use pyo3::prelude::*;
+
+/// The compiled module `tendon._tendon`; the package `tendon` re-exports it.
+#[pymodule]
+fn _tendon(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    feasibility::register(m)?;
+    canonical::register(m)?;
+    enumerate::register(m)?;
+    synth::register(m)?;
+    distribute::register(m)?;
+    dexterity::register(m)?;
+    optimize::register(m)?;
+    simulate::register(m)?;
+    Ok(())
+}

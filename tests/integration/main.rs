@@ -1,0 +1,1 @@
+//! Integration tests of tendon, one module per capability.
