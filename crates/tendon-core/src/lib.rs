@@ -9,10 +9,18 @@
 //! Conventions: SI units; a structure matrix `A` is m×n (rows = tendons, columns = joints),
 //! `φ̇ = A q̇`, `τ = Aᵀ f`, `f ≥ 0`.
 
+pub mod canonical;
 pub mod conic;
+pub mod dexterity;
 pub mod error;
+pub mod feasibility;
+pub mod inverse;
 pub mod io;
 pub mod matrix;
+pub mod model;
+pub mod number;
+pub mod sim;
+pub mod tension;
 
 pub use error::{Result, TendonError};
 pub use matrix::{NormalizedMatrix, StructureMatrix};

@@ -1,0 +1,1 @@
+//! (module of the canonical capability; filled in by its issue)

@@ -1,0 +1,1 @@
+//! (module of the dexterity capability; filled in by its issue)

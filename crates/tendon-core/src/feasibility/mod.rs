@@ -1,0 +1,1 @@
+//! (module of the feasibility capability; filled in by its issue)

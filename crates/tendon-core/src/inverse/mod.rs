@@ -1,0 +1,1 @@
+//! (module of the inverse capability; filled in by its issue)

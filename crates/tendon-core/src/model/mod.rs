@@ -1,0 +1,1 @@
+//! (module of the model capability; filled in by its issue)

@@ -1,0 +1,1 @@
+//! (module of the number capability; filled in by its issue)

@@ -1,0 +1,1 @@
+//! (module of the sim capability; filled in by its issue)

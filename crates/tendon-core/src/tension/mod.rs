@@ -1,0 +1,1 @@
+//! (module of the tension capability; filled in by its issue)

@@ -1,0 +1,1 @@
+//! (module of the design capability; filled in by its issue)

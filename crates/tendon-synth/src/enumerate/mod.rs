@@ -1,0 +1,1 @@
+//! (module of the enumerate capability; filled in by its issue)
