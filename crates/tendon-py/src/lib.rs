@@ -8,6 +8,7 @@ mod dexterity;
 mod distribute;
 mod enumerate;
 mod feasibility;
+mod number;
 mod optimize;
 mod simulate;
 mod synth;
@@ -19,6 +20,7 @@ use pyo3::prelude::*;
 fn _tendon(m: &Bound<'_, PyModule>) -> PyResult<()> {
     feasibility::register(m)?;
     canonical::register(m)?;
+    number::register(m)?;
     enumerate::register(m)?;
     synth::register(m)?;
     distribute::register(m)?;

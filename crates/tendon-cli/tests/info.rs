@@ -1,0 +1,31 @@
+//! `tendon info`: the number analysis from the command line.
+
+use std::process::Command;
+
+fn tendon(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_tendon"))
+        .args(args)
+        .output()
+        .expect("run tendon")
+}
+
+#[test]
+fn info_json_has_the_bounds() {
+    let out = tendon(&["info", "--dof", "3", "--json"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["analysis"]["m_min"], 4);
+    assert_eq!(v["analysis"]["m_max"], 26);
+    assert_eq!(v["analysis"]["pulleys_min"], 9);
+    assert_eq!(v["analysis"]["pulleys_max"], 68);
+    assert!(v["pulleys"].is_null());
+}
+
+#[test]
+fn info_bad_input_exits_2_with_one_line() {
+    let out = tendon(&["info", "--dof", "0"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("between 1 and"));
+}

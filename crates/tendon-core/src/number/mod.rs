@@ -1,1 +1,0 @@
-//! (module of the number capability; filled in by its issue)
