@@ -146,6 +146,12 @@ pub fn mul(a: &NormalizedMatrix, c: &[i64]) -> Vec<i64> {
         .collect()
 }
 
+/// Exact rank of a normalized matrix (one fraction-free elimination).
+pub fn matrix_rank(a: &NormalizedMatrix) -> Result<usize> {
+    let mut work: Vec<i128> = a.entries().iter().map(|&x| i128::from(x)).collect();
+    bareiss(&mut work, a.m(), a.n()).map(|(r, _)| r)
+}
+
 /// Rows of `a` forming a basis of its row space (greedy from the first row), 0-based indices.
 pub fn independent_rows(a: &NormalizedMatrix) -> Result<Vec<usize>> {
     let mut basis: Vec<&[i8]> = Vec::new();
@@ -168,6 +174,9 @@ pub fn independent_rows(a: &NormalizedMatrix) -> Result<Vec<usize>> {
 /// joint columns, eq 26), else `None`: the normal of a row basis completed by unit vectors.
 pub fn null_vector(a: &NormalizedMatrix) -> Result<Option<Vec<i64>>> {
     let n = a.n();
+    if matrix_rank(a)? == n {
+        return Ok(None);
+    }
     let basis = independent_rows(a)?;
     if basis.len() == n {
         return Ok(None);
@@ -187,59 +196,150 @@ pub fn null_vector(a: &NormalizedMatrix) -> Result<Option<Vec<i64>>> {
     Ok(Some(normal(&vectors, n)?))
 }
 
+/// Largest n accepted by [`exact_certificate`] (its wedge products have C(n, k) coordinates).
+pub const MAX_GENERAL_JOINTS: usize = 12;
+
 /// A certificate of infeasibility: a nonzero integer `c` with `A c ≥ 0` (every torque τ with
-/// `c·τ < 0` is unreachable, eqs 27-28), or `None` when `A` is feasible. Exact for any n; see
-/// the module docs for the proof. Errors with [`TendonError::TooLarge`] when more than
-/// [`MAX_SUBSETS`] row subsets would have to be tried.
+/// `c·τ < 0` is unreachable, eqs 27-28), or `None` when `A` is feasible. Exact for any n up to
+/// [`MAX_GENERAL_JOINTS`]; see the module docs for the proof. The normals of all (n−1)-subsets of
+/// rows are built by a depth-first search over subsets that carries the wedge product of the
+/// rows chosen so far (its coordinates are the maximal minors, so the leaf is the cofactor
+/// normal), pruning dependent prefixes. Errors with [`TendonError::TooLarge`] when n is larger
+/// or more than [`MAX_SUBSETS`] row subsets would have to be tried.
 pub fn exact_certificate(a: &NormalizedMatrix) -> Result<Option<Vec<i64>>> {
     if let Some(c) = null_vector(a)? {
         return Ok(Some(c));
     }
     let (m, n) = (a.m(), a.n());
-    let k = n - 1;
-    let subsets = binomial(m as u128, k as u128);
-    if subsets > MAX_SUBSETS {
+    let subsets = binomial(m as u128, (n - 1) as u128);
+    if n > MAX_GENERAL_JOINTS || subsets > MAX_SUBSETS {
         return Err(TendonError::TooLarge(format!(
-            "exact feasibility of a {m}x{n} matrix would try {subsets} row subsets (limit {MAX_SUBSETS}); use the LP path"
+            "exact feasibility of a {m}x{n} matrix would try {subsets} row subsets (limits: \
+             {MAX_GENERAL_JOINTS} joints, {MAX_SUBSETS} subsets); use the LP path"
         )));
     }
-    let mut subset: Vec<usize> = (0..k).collect();
-    loop {
-        let rows: Vec<&[i8]> = subset.iter().map(|&j| a.row(j)).collect();
-        let d = normal(&rows, n)?;
-        if d.iter().any(|&x| x != 0) {
-            let ad = mul(a, &d);
-            if ad.iter().all(|&x| x >= 0) {
-                return Ok(Some(d));
-            }
-            if ad.iter().all(|&x| x <= 0) {
-                return Ok(Some(d.iter().map(|x| -x).collect()));
-            }
+    if n == 1 {
+        // The normal of no vectors in ℝ¹ is ±1.
+        return Ok(sign_certificate(a, &[1]));
+    }
+    let wedge = Wedge::new(n);
+    let mut levels: Vec<Vec<i64>> = (0..n).map(|k| vec![0; wedge.size(k)]).collect();
+    Ok(search(a, &wedge, &mut levels, 0, 0))
+}
+
+/// `d` or `−d` when `A d ≥ 0` or `A d ≤ 0`, else `None`.
+fn sign_certificate(a: &NormalizedMatrix, d: &[i64]) -> Option<Vec<i64>> {
+    let ad = mul(a, d);
+    if ad.iter().all(|&x| x >= 0) {
+        Some(d.to_vec())
+    } else if ad.iter().all(|&x| x <= 0) {
+        Some(d.iter().map(|x| -x).collect())
+    } else {
+        None
+    }
+}
+
+/// Depth-first search over row subsets: `levels[k]` holds the wedge product of the k rows chosen
+/// so far (`levels[0]` is the empty product 1), rows are taken in increasing order from `from`.
+fn search(
+    a: &NormalizedMatrix,
+    wedge: &Wedge,
+    levels: &mut [Vec<i64>],
+    depth: usize,
+    from: usize,
+) -> Option<Vec<i64>> {
+    let n = a.n();
+    for j in from..a.m() {
+        let (lower, upper) = levels.split_at_mut(depth + 1);
+        wedge.extend(&lower[depth], a.row(j), depth, &mut upper[0]);
+        let w = &upper[0];
+        if w.iter().all(|&x| x == 0) {
+            continue;
         }
-        if !next_subset(&mut subset, m) {
-            return Ok(None);
+        if depth + 2 == n {
+            // w has the n maximal minors: w[i] is the minor without column n−1−i (see Wedge).
+            let d: Vec<i64> = (0..n)
+                .map(|i| {
+                    let minor = w[wedge.index_without(i)];
+                    if i % 2 == 0 { minor } else { -minor }
+                })
+                .collect();
+            if let Some(c) = sign_certificate(a, &d) {
+                return Some(c);
+            }
+        } else if let Some(c) = search(a, wedge, levels, depth + 1, j + 1) {
+            return Some(c);
         }
+    }
+    None
+}
+
+/// Index tables of wedge products in ℝⁿ: level k has one coordinate per k-subset of columns
+/// (the k×k minor on those columns of the k rows so far).
+struct Wedge {
+    n: usize,
+    /// Column subsets (bitmasks) of each level, in increasing order.
+    subsets: Vec<Vec<u32>>,
+    /// Position of a bitmask within its level.
+    position: Vec<usize>,
+}
+
+impl Wedge {
+    fn new(n: usize) -> Self {
+        let mut subsets = vec![Vec::new(); n + 1];
+        let mut position = vec![0; 1 << n];
+        for mask in 0u32..1 << n {
+            let k = mask.count_ones() as usize;
+            position[mask as usize] = subsets[k].len();
+            subsets[k].push(mask);
+        }
+        Wedge {
+            n,
+            subsets,
+            position,
+        }
+    }
+
+    fn size(&self, k: usize) -> usize {
+        self.subsets[k].len()
+    }
+
+    /// `out = w ∧ r` from level k to k+1: the minor on columns S' = {c_0 < … < c_k} expands
+    /// along the new (last) row: Σ_t (−1)^{k+t} r_{c_t} · minor(S' \ c_t).
+    fn extend(&self, w: &[i64], r: &[i8], k: usize, out: &mut [i64]) {
+        if k == 0 {
+            for (o, &mask) in out.iter_mut().zip(&self.subsets[1]) {
+                *o = i64::from(r[mask.trailing_zeros() as usize]);
+            }
+            return;
+        }
+        for (o, &mask) in out.iter_mut().zip(&self.subsets[k + 1]) {
+            let mut sum = 0;
+            let mut rest = mask;
+            let mut t = 0;
+            while rest != 0 {
+                let c = rest.trailing_zeros() as usize;
+                rest &= rest - 1;
+                let x = i64::from(r[c]);
+                if x != 0 {
+                    let minor = w[self.position[(mask & !(1 << c)) as usize]];
+                    sum += if (k + t) % 2 == 0 { x * minor } else { -x * minor };
+                }
+                t += 1;
+            }
+            *o = sum;
+        }
+    }
+
+    /// Position in level n−1 of the subset of all columns but `i`.
+    fn index_without(&self, i: usize) -> usize {
+        self.position[((1usize << self.n) - 1) & !(1 << i)]
     }
 }
 
 /// Exact feasibility for any n (the general path, no table): `true` iff no certificate exists.
 pub fn is_feasible_general(a: &NormalizedMatrix) -> Result<bool> {
     exact_certificate(a).map(|c| c.is_none())
-}
-
-/// Advances a sorted k-subset of 0..m to the next one in lexicographic order.
-fn next_subset(s: &mut [usize], m: usize) -> bool {
-    let k = s.len();
-    for i in (0..k).rev() {
-        if s[i] < m - k + i {
-            s[i] += 1;
-            for j in i + 1..k {
-                s[j] = s[j - 1] + 1;
-            }
-            return true;
-        }
-    }
-    false
 }
 
 fn binomial(n: u128, k: u128) -> u128 {
