@@ -1,8 +1,252 @@
-//! Python functions of the `enumerate` capability (filled in by its issue).
+//! Python functions of the enumeration capability (Ludvig Algorithm 4, steps 1-3):
+//! `tendon.enumerate(n, m, ...)`, the picklable work unit `tendon.Shard` and
+//! `tendon.merge_counts`.
 
+use crate::canonical::int_array;
+use crate::convert::py_err;
+use numpy::PyArray2;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use tendon_synth::enumerate::{self, Counts, EnumerationSpec, Mode, Shard};
+
+fn spec(n: usize, m: usize, include_infeasible: bool, shard: Shard) -> EnumerationSpec {
+    EnumerationSpec {
+        dof: n,
+        tendons: m,
+        include_infeasible,
+        shard,
+    }
+}
+
+fn counts_dict<'py>(py: Python<'py>, c: &Counts) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("dof", c.dof)?;
+    d.set_item("tendons", c.tendons)?;
+    d.set_item("subsets", c.subsets)?;
+    d.set_item("classes", c.classes)?;
+    d.set_item("feasible_subsets", c.feasible_subsets)?;
+    d.set_item("feasible_classes", c.feasible_classes)?;
+    if let Some(s) = c.shard {
+        d.set_item("shard", (s.index, s.count))?;
+    }
+    Ok(d)
+}
+
+fn counts_from_dict(d: &Bound<'_, PyAny>) -> PyResult<Counts> {
+    let get = |k: &str| -> PyResult<u64> {
+        d.get_item(k)
+            .map_err(|_| PyValueError::new_err(format!("counts dict lacks key '{k}'")))?
+            .extract()
+    };
+    let shard = match d.get_item("shard") {
+        Ok(s) if !s.is_none() => {
+            let (index, count): (usize, usize) = s.extract()?;
+            Some(Shard::new(index, count).map_err(py_err)?)
+        }
+        _ => None,
+    };
+    Ok(Counts {
+        dof: get("dof")? as usize,
+        tendons: get("tendons")? as usize,
+        subsets: get("subsets")?,
+        classes: get("classes")?,
+        feasible_subsets: get("feasible_subsets")?,
+        feasible_classes: get("feasible_classes")?,
+        shard,
+    })
+}
+
+fn run_count(py: Python<'_>, s: EnumerationSpec, force: bool) -> PyResult<Counts> {
+    enumerate::check_size(&s, Mode::Count, force).map_err(py_err)?;
+    py.detach(|| enumerate::count(&s, &|_| {})).map_err(py_err)
+}
+
+fn run_classes(
+    py: Python<'_>,
+    s: EnumerationSpec,
+    force: bool,
+) -> PyResult<Vec<Py<PyArray2<i64>>>> {
+    enumerate::check_size(&s, Mode::Stream, force).map_err(py_err)?;
+    let mut records = Vec::new();
+    py.detach(|| enumerate::enumerate_classes(&s, |r| records.push(r.matrix)))
+        .map_err(py_err)?;
+    records
+        .iter()
+        .map(|a| int_array(py, a).map(Bound::unbind))
+        .collect()
+}
+
+/// Iterator over canonical structure matrices (numpy int arrays, m x n).
+#[pyclass(name = "ClassIterator", module = "tendon")]
+pub struct ClassIterator {
+    items: std::vec::IntoIter<Py<PyArray2<i64>>>,
+}
+
+#[pymethods]
+impl ClassIterator {
+    fn __iter__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+        slf
+    }
+    fn __next__(&mut self) -> Option<Py<PyArray2<i64>>> {
+        self.items.next()
+    }
+    fn __len__(&self) -> usize {
+        self.items.len()
+    }
+}
+
+/// enumerate(n, m, include_infeasible=False, count=False, force=False)
+///
+/// The non-isomorphic structures of n joints and m tendons (Ludvig Algorithm 4, steps 1-3), each
+/// by its canonical form: an iterator of numpy int arrays (m x n), the feasible classes only unless
+/// include_infeasible. With count=True returns the dict {"dof", "tendons", "subsets", "classes",
+/// "feasible_subsets", "feasible_classes"} instead. Jobs estimated to take more than an hour raise
+/// ValueError (too large: ... shard it) unless force=True; split them with tendon.Shard.
+#[pyfunction(name = "enumerate")]
+#[pyo3(signature = (n, m, include_infeasible = false, count = false, force = false))]
+fn py_enumerate<'py>(
+    py: Python<'py>,
+    n: usize,
+    m: usize,
+    include_infeasible: bool,
+    count: bool,
+    force: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let s = spec(n, m, include_infeasible, Shard::WHOLE);
+    if count {
+        return Ok(counts_dict(py, &run_count(py, s, force)?)?.into_any());
+    }
+    let items = run_classes(py, s, force)?.into_iter();
+    Ok(Bound::new(py, ClassIterator { items })?.into_any())
+}
+
+/// Shard(n, m, index, count, include_infeasible=False)
+///
+/// Part `index` (0-based) of `count` of the enumeration of n joints and m tendons: a picklable work
+/// unit for batch systems and dask. The parts are disjoint and their union is the whole job.
+/// `run()` returns its counts dict (add them up with merge_counts); `classes()` its canonical
+/// matrices.
+#[pyclass(name = "Shard", module = "tendon", frozen)]
+#[derive(Clone)]
+pub struct PyShard {
+    /// Joints.
+    #[pyo3(get)]
+    n: usize,
+    /// Tendons.
+    #[pyo3(get)]
+    m: usize,
+    /// 0-based part.
+    #[pyo3(get)]
+    index: usize,
+    /// Number of parts.
+    #[pyo3(get)]
+    count: usize,
+    /// Whether classes() includes the infeasible classes.
+    #[pyo3(get)]
+    include_infeasible: bool,
+}
+
+impl PyShard {
+    fn spec(&self) -> PyResult<EnumerationSpec> {
+        let shard = Shard::new(self.index, self.count).map_err(py_err)?;
+        let s = spec(self.n, self.m, self.include_infeasible, shard);
+        s.validate().map_err(py_err)?;
+        Ok(s)
+    }
+}
+
+#[pymethods]
+impl PyShard {
+    #[new]
+    #[pyo3(signature = (n, m, index, count, include_infeasible = false))]
+    fn new(
+        n: usize,
+        m: usize,
+        index: usize,
+        count: usize,
+        include_infeasible: bool,
+    ) -> PyResult<Self> {
+        let s = PyShard {
+            n,
+            m,
+            index,
+            count,
+            include_infeasible,
+        };
+        s.spec()?;
+        Ok(s)
+    }
+
+    /// The counts of this shard (a dict with a "shard" entry (index, count)).
+    #[pyo3(signature = (force = false))]
+    fn run<'py>(&self, py: Python<'py>, force: bool) -> PyResult<Bound<'py, PyDict>> {
+        counts_dict(py, &run_count(py, self.spec()?, force)?)
+    }
+
+    /// The canonical matrices of this shard's classes (numpy int arrays), in the job's order.
+    #[pyo3(signature = (force = false))]
+    fn classes(&self, py: Python<'_>, force: bool) -> PyResult<Vec<Py<PyArray2<i64>>>> {
+        run_classes(py, self.spec()?, force)
+    }
+
+    /// The shards of the whole job: [Shard(n, m, 0, count), ..., Shard(n, m, count - 1, count)].
+    #[staticmethod]
+    #[pyo3(signature = (n, m, count, include_infeasible = false))]
+    fn split(n: usize, m: usize, count: usize, include_infeasible: bool) -> PyResult<Vec<PyShard>> {
+        (0..count)
+            .map(|i| PyShard::new(n, m, i, count, include_infeasible))
+            .collect()
+    }
+
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let s = slf.get();
+        let args = PyTuple::new(
+            slf.py(),
+            [
+                s.n.into_pyobject(slf.py())?.into_any(),
+                s.m.into_pyobject(slf.py())?.into_any(),
+                s.index.into_pyobject(slf.py())?.into_any(),
+                s.count.into_pyobject(slf.py())?.into_any(),
+                pyo3::types::PyBool::new(slf.py(), s.include_infeasible)
+                    .to_owned()
+                    .into_any(),
+            ],
+        )?;
+        Ok((slf.get_type().into_any(), args))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Shard(n={}, m={}, index={}, count={})",
+            self.n, self.m, self.index, self.count
+        )
+    }
+}
+
+/// merge_counts(parts) -> dict
+///
+/// Adds up the counts dicts of the shards 0..K-1 of one job (each exactly once) into the counts of
+/// the whole job. Raises ValueError when shards are missing, repeated or from different jobs.
+#[pyfunction]
+fn merge_counts<'py>(
+    py: Python<'py>,
+    parts: Vec<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let parts = parts
+        .iter()
+        .map(counts_from_dict)
+        .collect::<PyResult<Vec<_>>>()?;
+    counts_dict(py, &enumerate::merge_counts(&parts).map_err(py_err)?)
+}
 
 /// Registers this module's functions on `m`.
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<ClassIterator>()?;
+    m.add_class::<PyShard>()?;
+    m.add_function(wrap_pyfunction!(py_enumerate, m)?)?;
+    m.add_function(wrap_pyfunction!(merge_counts, m)?)?;
     Ok(())
 }

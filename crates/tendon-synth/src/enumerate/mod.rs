@@ -1,1 +1,408 @@
-//! (module of the enumerate capability; filled in by its issue)
+//! Steps 1-3 of Ludvig's Algorithm 4 (section 7): every non-isomorphic feasible structure.
+//!
+//! For `n` joints and `m` tendons, the schematic structures are the m-subsets of
+//! `V_n = {-1,0,1}ⁿ \ {0}` (no zero row, no two equal rows); two are isomorphic when a tendon
+//! permutation and joint flips map one to the other (Lemmas 6-7). Tendon permutations are absorbed
+//! by working with sets, so the classes are the orbits of the flip group `Z₂ⁿ` on m-subsets.
+//! This module visits each orbit exactly once by orderly generation ([`orderly`]: a depth-first
+//! search that only extends sets which are lexicographically smallest in their orbit), never
+//! materializing the `C(3ⁿ−1, m)` subsets, tests feasibility exactly and incrementally with the
+//! direction bit sets of [`tendon_core::feasibility::directions`], and reports every class by its
+//! canonical form (Algorithm 3, [`tendon_core::canonical`]).
+//!
+//! The search is split into deterministic work units (the orderly prefixes of a fixed depth),
+//! run in parallel with rayon; results are emitted in work-unit order, so the output set and its
+//! order are the same for any number of threads. A [`Shard`] `I/K` takes the units whose index is
+//! `I` modulo `K`: the K shards are disjoint and their union is the whole job; each record carries
+//! its unit index ([`ClassRecord::task`]) so that merged shard outputs can be put back in the
+//! unsharded order ([`merge_records`]). Counts of shards add up ([`merge_counts`]).
+//!
+//! [`burnside`] counts the same classes independently with Burnside's lemma; the tests compare.
+
+pub mod bits;
+pub mod burnside;
+mod estimate;
+mod hits;
+pub mod orderly;
+mod space;
+
+pub use estimate::{Estimate, Mode, check_size, estimate};
+pub use space::MAX_DOF;
+
+use orderly::{Leaf, Walker};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use space::Space;
+use std::str::FromStr;
+use tendon_core::canonical::{self, Canonicalizer};
+use tendon_core::{NormalizedMatrix, Result, TendonError};
+
+/// Work units per job: prefixes are deepened until at least this many exist (or depth m − 1).
+const MIN_TASKS: usize = 256;
+/// Work units run in parallel per batch when streaming (bounded memory, ordered output).
+const BATCH: usize = 64;
+
+/// One part `index` (0-based) of `count` of a job split for several machines (`--shard I/K`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Shard {
+    /// 0-based part, `< count`.
+    pub index: usize,
+    /// Number of parts, `≥ 1`.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole job (`0/1`).
+    pub const WHOLE: Shard = Shard { index: 0, count: 1 };
+
+    /// Checks `count ≥ 1` and `index < count`.
+    pub fn new(index: usize, count: usize) -> Result<Self> {
+        if count == 0 || index >= count {
+            return Err(TendonError::InvalidArgument(format!(
+                "shard {index}/{count}: need count >= 1 and 0 <= index < count"
+            )));
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+impl FromStr for Shard {
+    type Err = TendonError;
+    /// Parses `I/K` (0-based `I`).
+    fn from_str(s: &str) -> Result<Self> {
+        let bad = || {
+            TendonError::InvalidArgument(format!(
+                "shard '{s}': expected I/K with 0 <= I < K, e.g. 0/4"
+            ))
+        };
+        let (i, k) = s.split_once('/').ok_or_else(bad)?;
+        let i = i.trim().parse().map_err(|_| bad())?;
+        let k = k.trim().parse().map_err(|_| bad())?;
+        Shard::new(i, k)
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+/// What to enumerate: `dof` joints, `tendons` tendons, whether infeasible classes are reported
+/// too, and which shard of the job.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct EnumerationSpec {
+    /// Joints n, `1 ≤ n ≤ MAX_DOF`.
+    pub dof: usize,
+    /// Tendons m, `1 ≤ m ≤ 3ⁿ − 1`.
+    pub tendons: usize,
+    /// Also report the infeasible classes (with their reason).
+    pub include_infeasible: bool,
+    /// The part of the job.
+    pub shard: Shard,
+}
+
+impl EnumerationSpec {
+    /// The feasible classes of the whole job.
+    pub fn new(dof: usize, tendons: usize) -> Self {
+        EnumerationSpec {
+            dof,
+            tendons,
+            include_infeasible: false,
+            shard: Shard::WHOLE,
+        }
+    }
+
+    /// Checks the ranges; `m < n + 1` is allowed (it has no feasible class, Lemma 8).
+    pub fn validate(&self) -> Result<()> {
+        let n = self.dof;
+        if n == 0 || n > MAX_DOF {
+            return Err(TendonError::InvalidArgument(format!(
+                "dof must be between 1 and {MAX_DOF}, got {n}"
+            )));
+        }
+        let points = 3usize.pow(n as u32) - 1;
+        if self.tendons == 0 || self.tendons > points {
+            return Err(TendonError::InvalidArgument(format!(
+                "tendons must be between 1 and 3^{n} - 1 = {points} (distinct nonzero rows), got {}",
+                self.tendons
+            )));
+        }
+        Shard::new(self.shard.index, self.shard.count).map(|_| ())
+    }
+}
+
+/// One isomorphism class of m×n schematic structures.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ClassRecord {
+    /// The canonical form (Algorithm 3), m×n, rows = tendons.
+    pub matrix: NormalizedMatrix,
+    /// Its base-3 codes of `C = Aᵀ`, one string of m digits per joint (eq 31).
+    pub codes: Vec<String>,
+    /// Feasible (Ludvig Definition 1).
+    pub feasible: bool,
+    /// Why it is infeasible (`None` when feasible).
+    pub reason: Option<String>,
+    /// Number of m-subsets of `V_n` in the class, `2ⁿ / |stabilizer|`.
+    pub orbit_size: u64,
+    /// Index of the work unit that produced it (the order key of [`merge_records`]).
+    pub task: usize,
+}
+
+/// Counts of a job (or of one shard of it): see the keys of `tendon enumerate --count --json`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Counts {
+    /// Joints n.
+    pub dof: usize,
+    /// Tendons m.
+    pub tendons: usize,
+    /// m-subsets of `V_n`: `C(3ⁿ − 1, m)` for a whole job.
+    pub subsets: u64,
+    /// Isomorphism classes among them.
+    pub classes: u64,
+    /// Feasible subsets.
+    pub feasible_subsets: u64,
+    /// Feasible classes.
+    pub feasible_classes: u64,
+    /// The shard these counts cover (absent for a whole job).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<Shard>,
+}
+
+impl Counts {
+    fn add(mut self, other: Counts) -> Counts {
+        self.subsets += other.subsets;
+        self.classes += other.classes;
+        self.feasible_subsets += other.feasible_subsets;
+        self.feasible_classes += other.feasible_classes;
+        self
+    }
+}
+
+/// A prepared job: the candidate space and this shard's work units.
+pub struct Enumeration {
+    spec: EnumerationSpec,
+    space: Space,
+    /// `(global index, orderly prefix)` of this shard's units.
+    tasks: Vec<(usize, Vec<u16>)>,
+}
+
+/// Runs `f` with a walker whose point sets fit the space (1, 2 or 4 words).
+macro_rules! with_walker {
+    ($space:expr, $m:expr, $feasible_only:expr, |$w:ident| $body:expr) => {
+        match $space.points() {
+            0..=64 => {
+                let mut $w = Walker::<1>::new($space, $m, $feasible_only);
+                $body
+            }
+            65..=128 => {
+                let mut $w = Walker::<2>::new($space, $m, $feasible_only);
+                $body
+            }
+            _ => {
+                let mut $w = Walker::<4>::new($space, $m, $feasible_only);
+                $body
+            }
+        }
+    };
+}
+
+impl Enumeration {
+    /// Validates `spec` and splits the job into work units (no size check: see [`check_size`]).
+    pub fn new(spec: EnumerationSpec) -> Result<Self> {
+        spec.validate()?;
+        let space = Space::new(spec.dof)?;
+        let m = spec.tendons;
+        let feasible_only = !spec.include_infeasible;
+        let all = with_walker!(&space, m, feasible_only, |w| {
+            let mut depth = 0;
+            let mut prefixes = w.prefixes(0);
+            while depth + 1 < m && prefixes.len() < MIN_TASKS {
+                depth += 1;
+                prefixes = w.prefixes(depth);
+            }
+            prefixes
+        });
+        let tasks = all
+            .into_iter()
+            .enumerate()
+            .filter(|(t, _)| t % spec.shard.count == spec.shard.index)
+            .collect();
+        Ok(Enumeration { spec, space, tasks })
+    }
+
+    /// The job.
+    pub fn spec(&self) -> &EnumerationSpec {
+        &self.spec
+    }
+
+    /// Number of work units of this shard (the length of a progress bar).
+    pub fn tasks(&self) -> usize {
+        self.tasks.len()
+    }
+
+    fn run_task(&self, prefix: &[u16], leaf: &mut impl FnMut(Leaf<'_>)) {
+        with_walker!(
+            &self.space,
+            self.spec.tendons,
+            !self.spec.include_infeasible,
+            |w| w.run(prefix, leaf)
+        )
+    }
+
+    fn records_of(&self, task: usize, prefix: &[u16]) -> Vec<ClassRecord> {
+        let (n, m) = (self.spec.dof, self.spec.tendons);
+        let mut work = Canonicalizer::new();
+        let mut entries = Vec::with_capacity(m * n);
+        let mut out = Vec::new();
+        self.run_task(prefix, &mut |leaf| {
+            entries.clear();
+            for &v in leaf.points {
+                entries.extend_from_slice(self.space.row(usize::from(v)));
+            }
+            let a = NormalizedMatrix::new(m, n, entries.clone())
+                .expect("points of V_n form a normalized matrix");
+            let c = canonical::canonical_with(&mut work, &a).expect("n <= MAX_DOF joints");
+            let reason = (!leaf.feasible).then(|| hits::reason(&a));
+            out.push(ClassRecord {
+                matrix: c.canonical,
+                codes: c.codes,
+                feasible: leaf.feasible,
+                reason,
+                orbit_size: (1u64 << n) / u64::from(leaf.stabilizer),
+                task,
+            });
+        });
+        out
+    }
+
+    /// Streams this shard's classes to `visitor` in the deterministic order; `progress` is called
+    /// with the number of work units finished since its last call (from any thread).
+    pub fn for_each_class(
+        &self,
+        mut visitor: impl FnMut(ClassRecord),
+        progress: &(dyn Fn(u64) + Sync),
+    ) {
+        for batch in self.tasks.chunks(BATCH) {
+            let results: Vec<Vec<ClassRecord>> = batch
+                .par_iter()
+                .map(|(t, prefix)| {
+                    let r = self.records_of(*t, prefix);
+                    progress(1);
+                    r
+                })
+                .collect();
+            results.into_iter().flatten().for_each(&mut visitor);
+        }
+    }
+
+    /// Counts this shard's classes and subsets. Only exact when the job includes the infeasible
+    /// classes (otherwise `subsets` and `classes` count the feasible ones only): use [`count`].
+    pub fn count_classes(&self, progress: &(dyn Fn(u64) + Sync)) -> Counts {
+        let n = self.spec.dof;
+        let counts = self
+            .tasks
+            .par_iter()
+            .map(|(_, prefix)| {
+                let mut c = Counts::default();
+                self.run_task(prefix, &mut |leaf| {
+                    let orbit = (1u64 << n) / u64::from(leaf.stabilizer);
+                    c.classes += 1;
+                    c.subsets += orbit;
+                    if leaf.feasible {
+                        c.feasible_classes += 1;
+                        c.feasible_subsets += orbit;
+                    }
+                });
+                progress(1);
+                c
+            })
+            .reduce(Counts::default, Counts::add);
+        Counts {
+            dof: n,
+            tendons: self.spec.tendons,
+            shard: (self.spec.shard != Shard::WHOLE).then_some(self.spec.shard),
+            ..counts
+        }
+    }
+}
+
+/// Streams the classes of `spec` to `visitor` (no progress, no size check).
+pub fn enumerate_classes(spec: &EnumerationSpec, visitor: impl FnMut(ClassRecord)) -> Result<()> {
+    Enumeration::new(*spec)?.for_each_class(visitor, &|_| {});
+    Ok(())
+}
+
+/// All feasible classes of n joints and m tendons, in the deterministic order.
+pub fn classes(n: usize, m: usize) -> Result<Vec<ClassRecord>> {
+    let mut out = Vec::new();
+    enumerate_classes(&EnumerationSpec::new(n, m), |r| out.push(r))?;
+    Ok(out)
+}
+
+/// Counts of `spec` (its shard) by orderly generation: subsets, classes and their feasible parts.
+/// `include_infeasible` is ignored (counting always walks every class).
+pub fn count(spec: &EnumerationSpec, progress: &(dyn Fn(u64) + Sync)) -> Result<Counts> {
+    Ok(counting_job(spec)?.count_classes(progress))
+}
+
+/// The job that [`count`] runs (every class), e.g. to size a progress bar by its [`tasks`](Enumeration::tasks).
+pub fn counting_job(spec: &EnumerationSpec) -> Result<Enumeration> {
+    Enumeration::new(EnumerationSpec {
+        include_infeasible: true,
+        ..*spec
+    })
+}
+
+/// Adds the counts of the K shards of one job; checks that they belong to the same `dof` and
+/// `tendons` and that every shard `0..K` occurs exactly once.
+pub fn merge_counts(parts: &[Counts]) -> Result<Counts> {
+    let first = parts
+        .first()
+        .ok_or_else(|| TendonError::InvalidArgument("no counts to merge".into()))?;
+    let mut seen = Vec::new();
+    for p in parts {
+        if (p.dof, p.tendons) != (first.dof, first.tendons) {
+            return Err(TendonError::InvalidArgument(format!(
+                "counts of different jobs: dof {} tendons {} vs dof {} tendons {}",
+                first.dof, first.tendons, p.dof, p.tendons
+            )));
+        }
+        let shard = p.shard.unwrap_or(Shard::WHOLE);
+        if seen.is_empty() {
+            seen = vec![false; shard.count];
+        }
+        if shard.count != seen.len() || std::mem::replace(&mut seen[shard.index], true) {
+            return Err(TendonError::InvalidArgument(format!(
+                "shard {shard} does not fit: shards must be 0/K..K-1/K of one K, each once"
+            )));
+        }
+    }
+    if let Some(missing) = seen.iter().position(|s| !s) {
+        return Err(TendonError::InvalidArgument(format!(
+            "shard {missing}/{} is missing",
+            seen.len()
+        )));
+    }
+    let total = parts[1..].iter().fold(*first, |acc, p| acc.add(*p));
+    Ok(Counts {
+        shard: None,
+        ..total
+    })
+}
+
+/// Puts the records of several shards back in the unsharded order (stable by work unit);
+/// errors when a class occurs twice.
+pub fn merge_records(parts: Vec<Vec<ClassRecord>>) -> Result<Vec<ClassRecord>> {
+    let mut all: Vec<ClassRecord> = parts.into_iter().flatten().collect();
+    all.sort_by_key(|r| r.task);
+    let mut codes: Vec<&Vec<String>> = all.iter().map(|r| &r.codes).collect();
+    codes.sort();
+    if let Some(w) = codes.windows(2).find(|w| w[0] == w[1]) {
+        return Err(TendonError::InvalidArgument(format!(
+            "class {} occurs in more than one input",
+            w[0].join(" ")
+        )));
+    }
+    Ok(all)
+}

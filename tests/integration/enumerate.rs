@@ -1,0 +1,141 @@
+//! Enumeration (Algorithm 4, steps 1-3): orderly generation against Burnside's lemma, brute force
+//! over every subset, shards, thread counts and size checks.
+
+use std::collections::BTreeSet;
+use tendon_core::canonical;
+use tendon_core::feasibility::is_feasible_general;
+use tendon_synth::enumerate::{
+    self, ClassRecord, EnumerationSpec, Mode, Shard, burnside, merge_counts, merge_records,
+};
+
+fn all_classes(n: usize, m: usize, shard: Shard) -> Vec<ClassRecord> {
+    let spec = EnumerationSpec {
+        dof: n,
+        tendons: m,
+        include_infeasible: true,
+        shard,
+    };
+    let mut out = Vec::new();
+    enumerate::enumerate_classes(&spec, |r| out.push(r)).unwrap();
+    out
+}
+
+#[test]
+fn orderly_counts_equal_burnside() {
+    for (n, ms) in [(1usize, 1..=2usize), (2, 1..=8), (3, 1..=7), (4, 1..=4)] {
+        for m in ms {
+            let spec = EnumerationSpec::new(n, m);
+            let orderly = enumerate::count(&spec, &|_| {}).unwrap();
+            let b = burnside::counts(n, m).unwrap();
+            assert_eq!(orderly, b, "n={n} m={m}");
+            assert_eq!(
+                b.subsets as u128,
+                burnside::binomial(3u64.pow(n as u32) - 1, m as u64)
+            );
+        }
+    }
+}
+
+#[test]
+fn streamed_classes_are_distinct_canonical_and_cover_every_subset() {
+    for (n, m) in [(2usize, 3usize), (2, 4), (3, 4), (3, 5)] {
+        let records = all_classes(n, m, Shard::WHOLE);
+        let counts = burnside::counts(n, m).unwrap();
+        assert_eq!(records.len() as u64, counts.classes);
+        let codes: BTreeSet<_> = records.iter().map(|r| r.codes.clone()).collect();
+        assert_eq!(codes.len(), records.len(), "a class is repeated");
+        let orbit_total: u64 = records.iter().map(|r| r.orbit_size).sum();
+        assert_eq!(orbit_total, counts.subsets);
+        for r in &records {
+            assert_eq!(canonical::canonical(&r.matrix).unwrap().canonical, r.matrix);
+            assert_eq!(r.feasible, is_feasible_general(&r.matrix).unwrap());
+            assert_eq!(r.feasible, r.reason.is_none());
+        }
+        // The feasible-only job prunes, so its work units (and `task` indices) differ; the
+        // classes and their order do not.
+        let key = |r: &ClassRecord| (r.matrix.clone(), r.orbit_size, r.feasible);
+        let feasible: Vec<_> = records.iter().filter(|r| r.feasible).map(key).collect();
+        assert_eq!(feasible.len() as u64, counts.feasible_classes);
+        let pruned: Vec<_> = enumerate::classes(n, m).unwrap().iter().map(key).collect();
+        assert_eq!(pruned, feasible, "n={n} m={m}");
+    }
+}
+
+#[test]
+fn fewer_than_n_plus_1_tendons_have_no_feasible_class() {
+    for (n, m) in [(2usize, 2usize), (3, 3), (4, 4)] {
+        let c = enumerate::count(&EnumerationSpec::new(n, m), &|_| {}).unwrap();
+        assert_eq!((c.feasible_classes, c.feasible_subsets), (0, 0));
+        assert!(c.classes > 0);
+        assert!(enumerate::classes(n, m).unwrap().is_empty());
+    }
+}
+
+#[test]
+fn shards_merged_equal_the_whole_run() {
+    let (n, m) = (3, 5);
+    let whole = all_classes(n, m, Shard::WHOLE);
+    let whole_counts = enumerate::count(&EnumerationSpec::new(n, m), &|_| {}).unwrap();
+    for k in [2usize, 3, 7] {
+        let parts: Vec<_> = (0..k)
+            .map(|i| all_classes(n, m, Shard::new(i, k).unwrap()))
+            .collect();
+        let sizes: usize = parts.iter().map(Vec::len).sum();
+        assert_eq!(sizes, whole.len(), "shards overlap or miss classes");
+        assert_eq!(merge_records(parts).unwrap(), whole);
+        let counts: Vec<_> = (0..k)
+            .map(|i| {
+                let spec = EnumerationSpec {
+                    shard: Shard::new(i, k).unwrap(),
+                    ..EnumerationSpec::new(n, m)
+                };
+                enumerate::count(&spec, &|_| {}).unwrap()
+            })
+            .collect();
+        assert_eq!(merge_counts(&counts).unwrap(), whole_counts);
+        assert!(
+            merge_counts(&counts[1..]).is_err(),
+            "a missing shard must be reported"
+        );
+    }
+}
+
+#[test]
+fn output_does_not_depend_on_the_thread_count() {
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| all_classes(3, 5, Shard::WHOLE))
+    };
+    assert_eq!(run(1), run(3));
+}
+
+#[test]
+fn arguments_are_validated() {
+    for (n, m) in [(0usize, 3usize), (2, 0), (2, 9), (6, 7)] {
+        assert!(
+            EnumerationSpec::new(n, m).validate().is_err(),
+            "n={n} m={m}"
+        );
+    }
+    assert!(EnumerationSpec::new(2, 8).validate().is_ok());
+    assert!("3/3".parse::<Shard>().is_err());
+    assert!("1/0".parse::<Shard>().is_err());
+    assert_eq!("2/5".parse::<Shard>().unwrap(), Shard::new(2, 5).unwrap());
+}
+
+#[test]
+fn too_large_jobs_are_refused_unless_forced() {
+    let spec = EnumerationSpec::new(5, 9);
+    let err = enumerate::check_size(&spec, Mode::Count, false).unwrap_err();
+    let text = err.to_string();
+    assert!(matches!(err, tendon_core::TendonError::TooLarge(_)));
+    assert!(
+        text.contains("--shard") && text.contains("subsets"),
+        "{text}"
+    );
+    assert!(enumerate::check_size(&spec, Mode::Count, true).is_ok());
+    assert!(enumerate::check_size(&EnumerationSpec::new(3, 6), Mode::Stream, false).is_ok());
+}

@@ -1,0 +1,59 @@
+"""tendon.enumerate, tendon.Shard and tendon.merge_counts (Ludvig Algorithm 4, steps 1-3)."""
+
+import pathlib
+import pickle
+import sys
+
+import numpy as np
+import pytest
+
+import tendon
+
+EXAMPLES = pathlib.Path(__file__).resolve().parents[2] / "crates" / "tendon-py" / "examples"
+
+
+def test_enumerate_classes_and_counts():
+    counts = tendon.enumerate(3, 4, count=True)
+    assert counts == {
+        "dof": 3,
+        "tendons": 4,
+        "subsets": 14950,
+        "classes": counts["classes"],
+        "feasible_subsets": counts["feasible_subsets"],
+        "feasible_classes": counts["feasible_classes"],
+    }
+    classes = list(tendon.enumerate(3, 4))
+    assert len(classes) == counts["feasible_classes"] > 0
+    for a in classes:
+        assert a.shape == (4, 3)
+        np.testing.assert_array_equal(tendon.canonical(a).canonical, a)
+    everything = list(tendon.enumerate(3, 4, include_infeasible=True))
+    assert len(everything) == counts["classes"]
+
+
+def test_no_feasible_class_below_n_plus_1_and_validation():
+    assert list(tendon.enumerate(3, 3)) == []
+    with pytest.raises(ValueError, match="tendons must be between"):
+        tendon.enumerate(2, 9)
+    with pytest.raises(ValueError, match="too large"):
+        tendon.enumerate(5, 9, count=True)
+
+
+def test_shards_are_picklable_and_merge_to_the_whole():
+    whole = tendon.enumerate(3, 5, count=True)
+    shards = tendon.Shard.split(3, 5, 3)
+    shards = [pickle.loads(pickle.dumps(s)) for s in shards]
+    parts = [s.run() for s in shards]
+    assert tendon.merge_counts(parts) == whole
+    with pytest.raises(ValueError, match="missing"):
+        tendon.merge_counts(parts[:2])
+    classes = [a for s in shards for a in s.classes()]
+    assert len(classes) == whole["feasible_classes"]
+
+
+def test_dask_example():
+    sys.path.insert(0, str(EXAMPLES))
+    import dask_shards
+
+    counts = dask_shards.main(3, 5, 4, processes=False)
+    assert counts == tendon.enumerate(3, 5, count=True)
