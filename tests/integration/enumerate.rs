@@ -2,8 +2,9 @@
 //! over every subset, shards, thread counts and size checks.
 
 use std::collections::BTreeSet;
+use tendon_core::NormalizedMatrix;
 use tendon_core::canonical;
-use tendon_core::feasibility::is_feasible_general;
+use tendon_core::feasibility::{is_feasible_exact, is_feasible_general};
 use tendon_synth::enumerate::{
     self, ClassRecord, EnumerationSpec, Mode, Shard, burnside, merge_counts, merge_records,
 };
@@ -138,4 +139,55 @@ fn too_large_jobs_are_refused_unless_forced() {
     );
     assert!(enumerate::check_size(&spec, Mode::Count, true).is_ok());
     assert!(enumerate::check_size(&EnumerationSpec::new(3, 6), Mode::Stream, false).is_ok());
+}
+
+/// Every m-subset of `V_n` (as rows), in lexicographic order of indices.
+fn for_each_subset(n: usize, m: usize, mut f: impl FnMut(&NormalizedMatrix)) {
+    let points: Vec<Vec<i8>> = (1..3usize.pow(n as u32))
+        .map(|c| (0..n).map(|i| [0i8, -1, 1][c / 3usize.pow((n - 1 - i) as u32) % 3]).collect())
+        .collect();
+    let mut idx: Vec<usize> = (0..m).collect();
+    loop {
+        let rows: Vec<Vec<i8>> = idx.iter().map(|&i| points[i].clone()).collect();
+        f(&NormalizedMatrix::from_rows(&rows).unwrap());
+        let Some(k) = (0..m).rev().find(|&k| idx[k] < points.len() - m + k) else {
+            return;
+        };
+        idx[k] += 1;
+        for j in k + 1..m {
+            idx[j] = idx[j - 1] + 1;
+        }
+    }
+}
+
+/// Feasible subsets and classes by brute force over every subset with `feasible`.
+fn brute_force(n: usize, m: usize, feasible: impl Fn(&NormalizedMatrix) -> bool) -> (u64, u64) {
+    let mut count = 0;
+    let mut classes = BTreeSet::new();
+    for_each_subset(n, m, |a| {
+        if feasible(a) {
+            count += 1;
+            classes.insert(canonical::canonical(a).unwrap().canonical);
+        }
+    });
+    (count, classes.len() as u64)
+}
+
+fn assert_brute_force(cases: &[(usize, usize)], feasible: impl Fn(&NormalizedMatrix) -> bool) {
+    for &(n, m) in cases {
+        let c = enumerate::count(&EnumerationSpec::new(n, m), &|_| {}).unwrap();
+        let (subsets, classes) = brute_force(n, m, &feasible);
+        assert_eq!((c.feasible_subsets, c.feasible_classes), (subsets, classes), "n={n} m={m}");
+    }
+}
+
+#[test]
+fn feasible_counts_equal_brute_force_with_the_general_exact_test() {
+    let cases = [(1, 2), (2, 3), (2, 4), (2, 5), (3, 4), (3, 5)];
+    assert_brute_force(&cases, |a| is_feasible_general(a).unwrap());
+}
+
+#[test]
+fn feasible_counts_equal_brute_force_with_the_table_test() {
+    assert_brute_force(&[(3, 6)], |a| is_feasible_exact(a).unwrap());
 }
