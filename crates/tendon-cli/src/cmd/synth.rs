@@ -1,13 +1,139 @@
-//! `tendon synth` (not yet implemented in this commit).
+//! `tendon synth [--config design.toml] [--out DIR] [--top K] [--json]`: Ludvig's Algorithm 4 on a
+//! design configuration (the bundled TUB-PC-like finger without `--config`). Writes `report.json`,
+//! `report.md` and one SVG per top design into DIR, and prints a one-screen summary (or, with
+//! `--json`, `{"out", "candidates", "filters", "designs": [top designs], "files"}`).
 
 use crate::Global;
 use crate::failure::CliError;
+use crate::output::print_json;
+use crate::progress::bar;
+use indicatif::ProgressBar;
+use std::path::PathBuf;
+use std::sync::Mutex;
+use tendon_synth::design::{DesignConfig, Progress, SynthReport, report, synthesize};
 
 /// Arguments of `tendon synth`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Design configuration (TOML, keys documented in examples/design.toml); default: the bundled
+    /// three-joint finger with a 10 N fingertip-force task.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Output directory of report.json, report.md and the SVG schematics.
+    #[arg(long, default_value = "synth-report")]
+    pub out: PathBuf,
+    /// Number of top designs drawn and listed (default: rank.top of the configuration).
+    #[arg(long)]
+    pub top: Option<usize>,
+    /// Print the summary as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Print the bundled default configuration and exit.
+    #[arg(long)]
+    pub print_default: bool,
+}
+
+struct Bar {
+    global: Global,
+    bar: Mutex<Option<ProgressBar>>,
+}
+
+impl Progress for Bar {
+    fn start(&self, stage: &str, total: u64) {
+        let mut b = self.bar.lock().expect("progress lock");
+        if let Some(old) = b.take() {
+            old.finish_and_clear();
+        }
+        *b = Some(bar(self.global, total, stage));
+    }
+    fn step(&self) {
+        if let Some(b) = self.bar.lock().expect("progress lock").as_ref() {
+            b.inc(1);
+        }
+    }
+}
 
 /// Runs `tendon synth`.
-pub fn run(_args: &Args, _global: Global) -> Result<(), CliError> {
-    Err(CliError::input("'synth' is not implemented yet"))
+pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
+    if args.print_default {
+        print!("{}", tendon_synth::design::config::DEFAULT_TOML);
+        return Ok(());
+    }
+    let cfg = match &args.config {
+        Some(p) => DesignConfig::read_path(&p.display().to_string())?,
+        None => DesignConfig::bundled(),
+    };
+    let top = args.top.unwrap_or(cfg.rank.top);
+    let progress = Bar {
+        global,
+        bar: Mutex::new(None),
+    };
+    let mut result = synthesize(&cfg, &progress)?;
+    if let Some(b) = progress.bar.lock().expect("progress lock").take() {
+        b.finish_and_clear();
+    }
+    let files = report::write(&mut result, &args.out, top)?;
+    if args.json {
+        print_json(&serde_json::json!({
+            "out": args.out.display().to_string(),
+            "candidates": result.candidates,
+            "filters": result.filters,
+            "designs": result.designs.iter().take(top).collect::<Vec<_>>(),
+            "files": files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
+        }))
+    } else {
+        print!("{}", summary(&result, top, &args.out));
+        Ok(())
+    }
+}
+
+/// The one-screen summary: counts after each filter and the top designs.
+fn summary(r: &SynthReport, top: usize, out: &std::path::Path) -> String {
+    let n = r.config.n();
+    let mut s = format!("Algorithm 4, n = {n}: {} candidate structures\n", r.candidates);
+    for st in &r.filters {
+        let per: Vec<String> = st
+            .passed_by_tendons
+            .iter()
+            .map(|(m, c)| format!("{n}x{m}: {c}"))
+            .collect();
+        s += &format!(
+            "  {:<16} {:>6}  {}{}\n",
+            st.name,
+            st.passed,
+            per.join(", "),
+            if st.enabled { "" } else { "  (off)" }
+        );
+    }
+    s += &format!(
+        "{} admissible designs; top {}:\n  rank id        peak N  sum N  modul.  radii pulleys  radii (mm per tendon)\n",
+        r.designs.len(),
+        top.min(r.designs.len())
+    );
+    for d in r.designs.iter().take(top) {
+        let radii: Vec<String> = d
+            .radii
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .map(|x| format!("{}", (x * 1e4).round() / 10.0))
+                    .collect::<Vec<_>>()
+                    .join("/")
+            })
+            .collect();
+        s += &format!(
+            "  {:>4} {:<9} {:>6.1} {:>6.1}  {:>5.2}  {:>5} {:>7}  {}{}\n",
+            d.rank,
+            d.id,
+            d.peak_force,
+            d.total_force,
+            d.modularity,
+            d.distinct_radii,
+            d.pulleys,
+            radii.join(" "),
+            if d.within_limit { "" } else { "  (over the force limit)" }
+        );
+    }
+    s += &format!("report: {}\n", out.join("report.md").display());
+    s
 }
