@@ -90,7 +90,10 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
 /// The one-screen summary: counts after each filter and the top designs.
 fn summary(r: &SynthReport, top: usize, out: &std::path::Path) -> String {
     let n = r.config.n();
-    let mut s = format!("Algorithm 4, n = {n}: {} candidate structures\n", r.candidates);
+    let mut s = format!(
+        "Algorithm 4, n = {n}: {} candidate structures\n",
+        r.candidates
+    );
     for st in &r.filters {
         let per: Vec<String> = st
             .passed_by_tendons
@@ -131,7 +134,11 @@ fn summary(r: &SynthReport, top: usize, out: &std::path::Path) -> String {
             d.distinct_radii,
             d.pulleys,
             radii.join(" "),
-            if d.within_limit { "" } else { "  (over the force limit)" }
+            if d.within_limit {
+                ""
+            } else {
+                "  (over the force limit)"
+            }
         );
     }
     s += &format!("report: {}\n", out.join("report.md").display());

@@ -312,6 +312,23 @@ impl DesignConfig {
         Ok(cfg)
     }
 
+    /// Parses and validates a JSON document of the same keys (e.g. a Python dict): it is converted
+    /// to TOML first, so errors name the key as for a TOML file.
+    pub fn from_json_str(text: &str, source_name: &str) -> Result<Self> {
+        let parse = |message: String| TendonError::Parse {
+            source_name: source_name.into(),
+            line: 0,
+            message,
+        };
+        let value: toml::Value =
+            serde_json::from_str(text).map_err(|e| parse(format!("invalid JSON: {e}")))?;
+        if !value.is_table() {
+            return Err(parse("the configuration must be a table (dict)".into()));
+        }
+        let toml_text = toml::to_string(&value).map_err(|e| parse(format!("{e}")))?;
+        Self::from_toml_str(&toml_text, source_name)
+    }
+
     /// Reads, parses and validates a TOML file.
     pub fn read_path(path: &str) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| TendonError::Io {

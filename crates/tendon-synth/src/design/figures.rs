@@ -6,10 +6,10 @@ use super::config::DesignConfig;
 use super::filters::symmetry_ratio;
 use super::force::min_max_lp;
 use super::geometry::Geometry;
-use super::pulleys::PulleyCount;
 use super::task::{TaskModel, WorstCase};
 use serde::Serialize;
-use tendon_core::{NormalizedMatrix, Result};
+use tendon_core::number::pulley_counts;
+use tendon_core::{NormalizedMatrix, Result, StructureMatrix};
 
 /// One admissible structure with its optimized radii and figures (an entry of `report.json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -107,7 +107,7 @@ pub fn figures(
         .collect();
     distinct.sort_by(f64::total_cmp);
     distinct.dedup();
-    let count = PulleyCount::of(signs);
+    let count = pulley_counts(&StructureMatrix::from(signs));
     let peak = geometry.worst.peak_force;
     Ok(Design {
         rank: 0,
@@ -125,9 +125,9 @@ pub fn figures(
         modularity: if max > 0.0 { (max - min) / max } else { 0.0 },
         tendon_peak_forces: tendon_peak,
         distinct_radii: distinct.len(),
-        pulleys: count.total(false),
-        pulleys_per_joint: count.per_joint(false),
-        degenerate_pulleys: count.degenerate.iter().sum(),
+        pulleys: count.total_nondegenerate,
+        degenerate_pulleys: count.total - count.total_nondegenerate,
+        pulleys_per_joint: count.per_joint_nondegenerate,
         symmetry_ratio: symmetry_ratio(signs)?,
         ud1: None,
         within_limit: cfg.tendons.max_force.is_none_or(|l| peak <= l),

@@ -15,9 +15,9 @@
 
 use super::config::Filters;
 use super::force::MinMaxDual;
-use super::pulleys::PulleyCount;
 use serde::Serialize;
 use std::collections::BTreeMap;
+use tendon_core::number::pulley_counts;
 use tendon_core::{NormalizedMatrix, Result, StructureMatrix};
 
 /// Survivors after one filter.
@@ -107,9 +107,19 @@ fn stage(name: &str, enabled: bool, set: &[NormalizedMatrix]) -> FilterStage {
     }
 }
 
+/// Pulleys per joint (Ludvig 5.3, `tendon_core::number`), with or without the degenerate ones.
+pub fn pulleys_per_joint(a: &NormalizedMatrix, count_degenerate: bool) -> Vec<usize> {
+    let c = pulley_counts(&StructureMatrix::from(a));
+    if count_degenerate {
+        c.per_joint
+    } else {
+        c.per_joint_nondegenerate
+    }
+}
+
 /// The cost constraint (total and per-joint pulley budget).
 pub fn within_budget(a: &NormalizedMatrix, f: &Filters) -> bool {
-    let per = PulleyCount::of(a).per_joint(f.count_degenerate);
+    let per = pulleys_per_joint(a, f.count_degenerate);
     f.max_pulleys.is_none_or(|t| per.iter().sum::<usize>() <= t)
         && f.max_pulleys_per_joint
             .is_none_or(|t| per.iter().all(|&p| p <= t))
@@ -117,7 +127,7 @@ pub fn within_budget(a: &NormalizedMatrix, f: &Filters) -> bool {
 
 /// The proportionality constraint (non-increasing toward the fingertip, and/or under a profile).
 pub fn proportional(a: &NormalizedMatrix, f: &Filters) -> bool {
-    let per = PulleyCount::of(a).per_joint(f.count_degenerate);
+    let per = pulleys_per_joint(a, f.count_degenerate);
     (!f.proportional || per.windows(2).all(|w| w[0] >= w[1]))
         && f.profile
             .as_ref()

@@ -16,7 +16,6 @@ pub mod filters;
 pub mod force;
 pub mod geometry;
 pub mod mechanism;
-pub mod pulleys;
 pub mod rank;
 pub mod report;
 pub mod svg;
