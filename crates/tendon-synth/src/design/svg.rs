@@ -10,7 +10,7 @@
 use super::figures::Design;
 use std::fmt::Write;
 
-const LINK: f64 = 170.0;
+const LINK: f64 = 210.0;
 const LEFT: f64 = 90.0;
 const CY: f64 = 190.0;
 const R_MAX_PX: f64 = 62.0;
@@ -86,10 +86,19 @@ pub fn schematic(design: &Design, r_max: f64) -> String {
             i + 1
         );
     }
+    // Half width of each joint's pulley stack (px).
+    let half_width: Vec<f64> = (0..n)
+        .map(|i| {
+            (0..m)
+                .map(|j| px(design.radii[j][i]))
+                .fold(8.0, f64::max)
+                + 4.0
+        })
+        .collect();
     // Tendons.
     for j in 0..m {
         let color = COLORS[j % COLORS.len()];
-        let lane = (j as f64 - (m as f64 - 1.0) / 2.0) * 2.5;
+        let lane = (j as f64 - (m as f64 - 1.0) / 2.0) * 4.0;
         let row = &design.structure[j];
         let reach = row.iter().rposition(|&e| e != 0).unwrap_or(0);
         let contact = |i: usize| -> f64 {
@@ -100,9 +109,11 @@ pub fn schematic(design: &Design, r_max: f64) -> String {
                 _ => CY + lane,
             }
         };
-        let mut pts = vec![(LEFT - 40.0, contact(0)), (joint_x(0), contact(0))];
-        for i in 1..=reach {
-            pts.push((joint_x(i), contact(i)));
+        // Horizontal across each pulley (Lee & Tsai), straight transitions between joints.
+        let mut pts = vec![(LEFT - 40.0, contact(0))];
+        for i in 0..=reach {
+            pts.push((joint_x(i) - half_width[i], contact(i)));
+            pts.push((joint_x(i) + half_width[i], contact(i)));
         }
         let end = (joint_x(reach) + LINK * 0.45, contact(reach));
         pts.push(end);
@@ -119,7 +130,7 @@ pub fn schematic(design: &Design, r_max: f64) -> String {
             end.1 - 4.0,
             pts[0].0,
             pts[0].1,
-            pts[0].0 - 8.0,
+            pts[0].0 - 8.0 - 16.0 * (j % 2) as f64,
             pts[0].1 + 4.0,
             j + 1
         );
