@@ -124,7 +124,7 @@ pub fn h_hat(j: &DMatrix<f64>) -> Result<Vec<f64>> {
 fn null_projection(u: &DMatrix<f64>, rank: usize, m: usize) -> Vec<f64> {
     let project = |z: &DVector<f64>| -> DVector<f64> {
         let ur = u.columns(0, rank);
-        z - &ur * (ur.transpose() * z)
+        z - ur * (ur.transpose() * z)
     };
     let mut p = project(&DVector::from_element(m, 1.0));
     if p.norm() < 1e-9 * (m as f64).sqrt() {
