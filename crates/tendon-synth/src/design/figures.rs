@@ -32,7 +32,9 @@ pub struct Design {
     pub peak_force: f64,
     /// Where the worst case is attained.
     pub worst_case: WorstCase,
-    /// Largest force of each tendon over the sampled task under min-max distribution (N).
+    /// Largest force of each tendon over the sampled task under the min-max distribution (N): the
+    /// LP solution of clarabel at each sample (the interior-point optimum, central on the optimal
+    /// face when the min-max solution is not unique).
     pub tendon_peak_forces: Vec<f64>,
     /// Sum of the per-tendon peak forces (N): a proxy of the total motor mass.
     pub total_force: f64,
@@ -48,7 +50,8 @@ pub struct Design {
     pub degenerate_pulleys: usize,
     /// Symmetry figure of the normalized structure (largest `F*(τ)/F*(−τ)`, unit radii).
     pub symmetry_ratio: f64,
-    /// Unilateral dexterity UD1 of `Aᵀ` (Kurtz & Hayward), for m = n + 1; null otherwise.
+    /// Unilateral dexterity UD1 (Kurtz & Hayward eq 26) of the real structure matrix `A` as the
+    /// Jacobian, for m = n + 1; null otherwise.
     pub ud1: Option<f64>,
     /// `peak_force ≤ tendons.max_force`.
     pub within_limit: bool,
@@ -89,7 +92,7 @@ pub fn figures(
         );
     }
     for tau in &samples {
-        let s = min_max_lp(a, tau, true)?;
+        let s = min_max_lp(a, tau)?;
         for (p, f) in tendon_peak.iter_mut().zip(&s.forces) {
             *p = p.max(*f);
         }
@@ -129,7 +132,11 @@ pub fn figures(
         degenerate_pulleys: count.total - count.total_nondegenerate,
         pulleys_per_joint: count.per_joint_nondegenerate,
         symmetry_ratio: symmetry_ratio(signs)?,
-        ud1: None,
+        ud1: if m == n + 1 {
+            Some(tendon_core::dexterity::ud1(a)?)
+        } else {
+            None
+        },
         within_limit: cfg.tendons.max_force.is_none_or(|l| peak <= l),
         score: 0.0,
         exhaustive: geometry.exhaustive,

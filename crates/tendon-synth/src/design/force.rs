@@ -7,7 +7,7 @@
 //! F*(τ) = min t  s.t.  Aᵀ f = τ,  0 ≤ f ≤ t            (eq 12 with criterion 43)
 //! ```
 //!
-//! [`min_max_lp`] solves it with clarabel ([`ConicProblem`]); this is the reference.
+//! [`min_max_lp`] solves it with clarabel (`tendon_core::inverse::distribute`); this is the reference.
 //!
 //! The fast path is exact too. LP duality gives `F*(τ) = max { τ·y : Σⱼ (aⱼ·y)⁺ ≤ 1 }`: the dual
 //! feasible set `D` is a polytope (for a feasible `A`) and the function `g(y) = Σⱼ (aⱼ·y)⁺` is
@@ -26,8 +26,8 @@
 //! with `f ≥ 0` and the structure is not feasible (Ludvig Lemma 4).
 
 use nalgebra::DMatrix;
-use tendon_core::conic::{ConicProblem, ConicStatus};
-use tendon_core::{Result, TendonError};
+use tendon_core::inverse::{Criterion, Distribution, Options, distribute};
+use tendon_core::{Result, StructureMatrix, TendonError};
 
 /// Candidate dual vertices of the min-max task of one structure (see the module docs).
 #[derive(Debug, Clone)]
@@ -162,53 +162,15 @@ fn null_direction(a: &DMatrix<f64>, subset: &[usize], d: &mut [f64], scale: f64)
     norm.sqrt() > 1e-9 * scale.powi(k as i32)
 }
 
-/// Solution of the min-max LP at one torque vector.
-#[derive(Debug, Clone)]
-pub struct MinMaxSolution {
-    /// The largest tendon force `max_j f_j` (N).
-    pub peak: f64,
-    /// Tendon forces (N).
-    pub forces: Vec<f64>,
-}
-
-/// Solves eq 43 at `tau` with clarabel. With `tie_break`, among the min-max solutions one of least
-/// total force is preferred (objective `t + 10⁻⁶·Σf/m`), which makes per-tendon forces well defined.
-pub fn min_max_lp(a: &DMatrix<f64>, tau: &[f64], tie_break: bool) -> Result<MinMaxSolution> {
-    let (m, n) = a.shape();
-    if tau.len() != n {
-        return Err(TendonError::Dimension {
-            what: "joint torques".into(),
-            expected: n,
-            found: tau.len(),
-        });
-    }
-    let mut lp = ConicProblem::new(m + 1);
-    let mut q = vec![if tie_break { 1e-6 / m as f64 } else { 0.0 }; m + 1];
-    q[m] = 1.0;
-    lp.minimize(&q);
-    for (i, &t) in tau.iter().enumerate() {
-        let mut row: Vec<f64> = (0..m).map(|j| a[(j, i)]).collect();
-        row.push(0.0);
-        lp.eq(&row, t);
-    }
-    for j in 0..m {
-        let mut row = vec![0.0; m + 1];
-        row[j] = 1.0;
-        row[m] = -1.0;
-        lp.le(&row, 0.0);
-        lp.bound(j, 0.0, f64::INFINITY);
-    }
-    let s = lp.solve()?;
-    match s.status {
-        ConicStatus::Optimal => {
-            let forces: Vec<f64> = s.x[..m].iter().map(|f| f.max(0.0)).collect();
-            let peak = forces.iter().copied().fold(0.0, f64::max);
-            Ok(MinMaxSolution { peak, forces })
-        }
-        _ => Err(TendonError::Infeasible(format!(
-            "joint torques {tau:?} cannot be produced with non-negative tendon forces"
-        ))),
-    }
+/// The min-max LP (eq 43) at `tau` through `tendon_core::inverse::distribute` (clarabel, no
+/// closed form): the reference for [`MinMaxDual`], and the per-tendon forces of a design.
+pub fn min_max_lp(a: &DMatrix<f64>, tau: &[f64]) -> Result<Distribution> {
+    let opts = Options {
+        criterion: Criterion::Max,
+        solver_only: true,
+        ..Options::default()
+    };
+    distribute(&StructureMatrix::from_dmatrix(a)?, tau, &opts)
 }
 
 #[cfg(test)]
@@ -258,17 +220,17 @@ mod tests {
             let tau = &tau[..n];
             match MinMaxDual::new(&a) {
                 Ok(d) => {
-                    let lp = min_max_lp(&a, tau, false).unwrap();
+                    let lp = min_max_lp(&a, tau).unwrap();
                     let fast = d.peak(tau);
-                    prop_assert!((fast - lp.peak).abs() <= 1e-5 * (1.0 + lp.peak),
-                        "fast {fast} lp {}", lp.peak);
+                    prop_assert!((fast - lp.objective).abs() <= 1e-5 * (1.0 + lp.objective),
+                        "fast {fast} lp {}", lp.objective);
                 }
                 Err(_) => {
                     // Infeasible: some ±e_i has no non-negative solution.
                     let refused = (0..n).any(|i| [1.0, -1.0].iter().any(|&s| {
                         let mut t = vec![0.0; n];
                         t[i] = s;
-                        min_max_lp(&a, &t, false).is_err()
+                        min_max_lp(&a, &t).is_err()
                     }));
                     prop_assert!(refused);
                 }
@@ -295,7 +257,7 @@ mod tests {
             let tau: Vec<f64> = (0..3)
                 .map(|i| jac[(0, i)] * force[0] + jac[(1, i)] * force[1])
                 .collect();
-            sampled = sampled.max(min_max_lp(&a, &tau, false).unwrap().peak);
+            sampled = sampled.max(min_max_lp(&a, &tau).unwrap().objective);
         }
         assert!(sampled <= peak * (1.0 + 1e-6));
         assert!(sampled >= peak * (1.0 - 1e-3), "{sampled} vs {peak}");
