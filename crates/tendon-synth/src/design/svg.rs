@@ -88,12 +88,7 @@ pub fn schematic(design: &Design, r_max: f64) -> String {
     }
     // Half width of each joint's pulley stack (px).
     let half_width: Vec<f64> = (0..n)
-        .map(|i| {
-            (0..m)
-                .map(|j| px(design.radii[j][i]))
-                .fold(8.0, f64::max)
-                + 4.0
-        })
+        .map(|i| (0..m).map(|j| px(design.radii[j][i])).fold(8.0, f64::max) + 4.0)
         .collect();
     // Tendons.
     for j in 0..m {
