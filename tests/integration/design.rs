@@ -213,3 +213,25 @@ fn config_file_errors_name_the_key() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn documented_example_parses_and_matches_the_defaults() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/design.toml");
+    let cfg = DesignConfig::read_path(path).unwrap();
+    let text = std::fs::read_to_string(path).unwrap();
+    let defaults: DesignConfig = DesignConfig::from_toml_str(
+        "[mechanism]\nlink_lengths = [0.045, 0.030, 0.025]\njoint_ranges = [[0.0, 1.5708], [0.0, 1.5708], [0.0, 1.5708]]\nmax_radius = [0.010, 0.008, 0.006]\n[task]\nkind = \"fingertip_force\"\nforce = 10.0\n[tendons]\nmax_force = 400.0\n",
+        "<defaults>",
+    )
+    .unwrap();
+    // The example states every default explicitly.
+    assert_eq!(cfg, defaults);
+    // Every key of the configuration appears in the example (set or commented out).
+    let json = serde_json::to_value(DesignConfig::bundled()).unwrap();
+    for (table, keys) in json.as_object().unwrap() {
+        assert!(text.contains(&format!("[{table}]")), "[{table}]");
+        for key in keys.as_object().unwrap().keys() {
+            assert!(text.contains(&format!("{key} =")), "{table}.{key}");
+        }
+    }
+}
