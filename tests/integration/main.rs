@@ -1,4 +1,6 @@
 //! Integration tests of tendon, one module per capability.
 mod canonical;
+mod design;
 mod enumerate;
 mod feasibility;
+mod inverse;
