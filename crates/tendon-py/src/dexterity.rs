@@ -7,7 +7,9 @@ use numpy::{PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use tendon_core::dexterity::{Dexterity, Spherical, dexterity as local, so3_samples, spherical_global};
+use tendon_core::dexterity::{
+    Dexterity, Spherical, dexterity as local, so3_samples, spherical_global,
+};
 
 /// Reads J of shape (m, n) or a batch (k, m, n) as matrices.
 fn jacobians(obj: &Bound<'_, PyAny>) -> PyResult<(Vec<DMatrix<f64>>, bool)> {

@@ -55,9 +55,7 @@ fn distribute<'py>(
             }
             Ok(to_array2(py, &forces)?.into_any())
         }
-        _ => Err(PyValueError::new_err(
-            "tau must have shape (n,) or (k, n)",
-        )),
+        _ => Err(PyValueError::new_err("tau must have shape (n,) or (k, n)")),
     }
 }
 

@@ -17,7 +17,9 @@ use tendon_core::matrix::read_path;
 
 /// Arguments of `tendon dexterity`.
 #[derive(Debug, clap::Args)]
-#[command(after_help = "Examples:\n  tendon dexterity A.txt --json\n  tendon dexterity --spherical --lb 1.024091 --lp 1.100127 --global --json\n  tendon dexterity --tables --plots docs/figures")]
+#[command(
+    after_help = "Examples:\n  tendon dexterity A.txt --json\n  tendon dexterity --spherical --lb 1.024091 --lp 1.100127 --global --json\n  tendon dexterity --tables --plots docs/figures"
+)]
 pub struct Args {
     /// Structure matrix / Jacobian file (m×n, m > n; JSON or text).
     #[arg(required_unless_present_any = ["spherical", "tables"])]
@@ -32,7 +34,12 @@ pub struct Args {
     #[arg(long)]
     pub lp: Option<f64>,
     /// Euler angles ψ,φ,θ (deg) of the spherical platform for the local measures.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, default_value = "0,0,0")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        default_value = "0,0,0"
+    )]
     pub euler: Vec<f64>,
     /// Also compute the global measures UD_g, UF_g, GUD_g (eqs 37-39).
     #[arg(long)]
@@ -73,7 +80,9 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
     let j = match (&mech, &args.file) {
         (Some(m), _) => {
             if args.euler.len() != 3 {
-                return Err(CliError::input("--euler needs three angles ψ,φ,θ in degrees"));
+                return Err(CliError::input(
+                    "--euler needs three angles ψ,φ,θ in degrees",
+                ));
             }
             m.jacobian_euler([
                 args.euler[0].to_radians(),
@@ -120,7 +129,10 @@ fn run_tables(args: &Args, global: Global) -> Result<(), CliError> {
     pb.finish_and_clear();
     if let Some(dir) = &args.plots {
         std::fs::create_dir_all(dir)?;
-        write_file(&dir.join("crank_uf1.svg"), figures::crank_svg(361)?.as_bytes())?;
+        write_file(
+            &dir.join("crank_uf1.svg"),
+            figures::crank_svg(361)?.as_bytes(),
+        )?;
         let pb = bar(global, 1, "Figs. 5-6 grid");
         let (axis, ud, uf) = figures::global_grid(args.grid, args.samples)?;
         pb.finish_and_clear();

@@ -13,7 +13,9 @@ use tendon_core::matrix::read_path;
 
 /// Arguments of `tendon distribute`.
 #[derive(Debug, clap::Args)]
-#[command(after_help = "Examples:\n  tendon distribute A.txt --torque 0.1,-0.2,0.05 --criterion max --fmin 1 --json\n  tendon distribute A.txt --positions 0.1,0.2,-0.1,0.0 --json\n  tendon distribute A.txt --torque 0.1,0,0 --q 0.2,0.1,0 --stiffness 2000,2000,2000,2000 --motor-radius 0.01 --json")]
+#[command(
+    after_help = "Examples:\n  tendon distribute A.txt --torque 0.1,-0.2,0.05 --criterion max --fmin 1 --json\n  tendon distribute A.txt --positions 0.1,0.2,-0.1,0.0 --json\n  tendon distribute A.txt --torque 0.1,0,0 --q 0.2,0.1,0 --stiffness 2000,2000,2000,2000 --motor-radius 0.01 --json"
+)]
 pub struct Args {
     /// Structure matrix file (JSON or text, one tendon per line; `-` for stdin).
     pub file: String,
@@ -33,7 +35,12 @@ pub struct Args {
     #[arg(long)]
     pub solver: bool,
     /// Inverse position task: motor positions φ, one per tendon (eqs 13-14).
-    #[arg(long, allow_hyphen_values = true, value_delimiter = ',', conflicts_with = "torque")]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_delimiter = ',',
+        conflicts_with = "torque"
+    )]
     pub positions: Option<Vec<f64>>,
     /// Tolerance of the consistency check (14) for `--positions`.
     #[arg(long, default_value_t = 1e-9)]
@@ -65,7 +72,10 @@ pub fn run(args: &Args, _global: Global) -> Result<(), CliError> {
             println!("motor positions are consistent (eq 14)");
         }
         for d in &s.defects {
-            println!("tendon {} would {:?} by {:.6e}", d.tendon, d.state, d.amount);
+            println!(
+                "tendon {} would {:?} by {:.6e}",
+                d.tendon, d.state, d.amount
+            );
         }
         return Ok(());
     }

@@ -90,11 +90,7 @@ impl Spherical {
     pub fn jacobian_36(&self) -> DMatrix<f64> {
         let (b, p) = (self.lb, self.lp);
         let s = (0.5 + (std::f64::consts::FRAC_1_SQRT_2 - b).powi(2) + p * p).sqrt();
-        DMatrix::from_row_slice(
-            4,
-            3,
-            &[p, p, -b, p, -p, b, -p, -p, -b, -p, p, b],
-        ) / s
+        DMatrix::from_row_slice(4, 3, &[p, p, -b, p, -p, b, -p, -p, -b, -p, p, b]) / s
     }
 
     /// `arctan(l_p/l_b)`, the ψ limit of the workspace.

@@ -45,7 +45,10 @@ pub const PAPER: [(&str, [f64; 4]); 3] = [
     ("C", [1.163289, 1.297686, 0.368784, 27.327013]),
 ];
 
-/// Maximizes `UD_g` (`uf = false`) or `UF_g` over `(ln l_b, ln l_p)` from `start` with Powell.
+/// Maximizes `UD_g` (`uf = false`) or `UF_g` with Powell from `start`, over the log scale
+/// `s = ln √(l_b l_p)` and log ratio `r = ln √(l_p/l_b)` (`l_b = e^(s−r)`, `l_p = e^(s+r)`): the
+/// ratio fixes the workspace box (ψ limit) and the ridge of Fig. 5 runs along the scale, so
+/// these initial directions let Powell follow the (non-smooth) ridge.
 pub fn optimize(
     rotations: &[Matrix3<f64>],
     start: (f64, f64),
@@ -55,8 +58,8 @@ pub fn optimize(
     let res = powell(
         |x| {
             let mech = Spherical {
-                lb: x[0].exp(),
-                lp: x[1].exp(),
+                lb: (x[0] - x[1]).exp(),
+                lp: (x[0] + x[1]).exp(),
             };
             match spherical_global(&mech, rotations, false) {
                 Ok(g) => -(if uf { g.uf_g } else { g.ud_g }),
@@ -66,7 +69,10 @@ pub fn optimize(
                 }
             }
         },
-        &[start.0.ln(), start.1.ln()],
+        &[
+            0.5 * (start.0 * start.1).ln(),
+            0.5 * (start.1 / start.0).ln(),
+        ],
         0.2,
         1e-9,
         60,
@@ -74,7 +80,10 @@ pub fn optimize(
     if let Some(e) = failure {
         return Err(e);
     }
-    Ok((Spherical::new(res.x[0].exp(), res.x[1].exp())?, res.evaluations))
+    Ok((
+        Spherical::new((res.x[0] - res.x[1]).exp(), (res.x[0] + res.x[1]).exp())?,
+        res.evaluations,
+    ))
 }
 
 /// Reproduces Tables 1-3 with `drawn` super-Fibonacci rotations per evaluation.
@@ -120,7 +129,15 @@ pub fn markdown(t: &Tables) -> String {
         };
         s += &format!(
             "| {} | {:.6} | {:.6} | {:.6} | {:.6} | {} | {:.6} | {:.6} | {:.6} | {:+.6} |\n",
-            r.label, r.lb, r.lp, r.paper[0], r.paper[1], name, ours, r.paper[2], at_paper,
+            r.label,
+            r.lb,
+            r.lp,
+            r.paper[0],
+            r.paper[1],
+            name,
+            ours,
+            r.paper[2],
+            at_paper,
             ours - r.paper[2]
         );
     }
