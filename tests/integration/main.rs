@@ -3,4 +3,5 @@ mod canonical;
 mod design;
 mod enumerate;
 mod feasibility;
+mod dexterity;
 mod inverse;

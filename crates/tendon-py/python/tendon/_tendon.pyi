@@ -93,4 +93,30 @@ def synthesize_report(
 ) -> Dict[str, Any]:
     """The whole report: ``config``, ``candidates``, ``filters`` (survivors after each Step 4
     filter) and ``designs`` (all, best first, as in ``synthesize``)."""
+# --- inverse torque task and unilateral dexterity (issue 4) ---
+
+def distribute(
+    a: ArrayLike,
+    tau: Union[VectorLike, ArrayLike],
+    criterion: str = "sum",
+    f_min: float = 0.0,
+    f_max: Optional[float] = None,
+    solver: bool = False,
+) -> npt.NDArray[np.float64]:
+    """Tendon forces with Aᵀf = τ, f_min ≤ f (≤ f_max), minimizing sum/max/norm.
+    tau (n,) -> forces (m,); tau (k, n) -> forces (k, m)."""
+    ...
+
+def dexterity(j: Any) -> Dict[str, Any]:
+    """ud1, uf1, h, h_min, singular_values, condition of J (m, n) or a batch (k, m, n)."""
+    ...
+
+def spherical_dexterity(
+    lb: float,
+    lp: float,
+    global_: bool = False,
+    euler: Tuple[float, float, float] = (0.0, 0.0, 0.0),
+    samples_drawn: int = 20000,
+) -> Dict[str, Any]:
+    """Local (and with global_, ud_g/uf_g/gud_g/samples) measures of the spherical mechanism."""
     ...
