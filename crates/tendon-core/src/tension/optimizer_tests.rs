@@ -1,0 +1,222 @@
+use super::*;
+use crate::tension::layout::{ContactSpec, TendonSpec};
+use crate::tension::synthetic::{Shape, instance};
+
+fn small_shape() -> Shape {
+    Shape {
+        soft_finger: 2,
+        point: 2,
+        unconstrained: 1,
+        tendons: 4,
+        free: 5,
+        disturbance: 0.0,
+    }
+}
+
+/// Cost at f̄_p + E y through the line-search path.
+fn cost_at(opt: &mut TensionOptimizer, y: &[f64]) -> f64 {
+    let (n, e) = (opt.layout.dim, opt.layout.free);
+    for i in 0..n {
+        opt.solution.fbar[i] =
+            opt.particular[i] + (0..e).map(|j| opt.et[(j, i)] * y[j]).sum::<f64>();
+    }
+    opt.dir.fill(0.0);
+    opt.phi(0.0).0
+}
+
+fn grad_hess_at(opt: &mut TensionOptimizer, y: &[f64]) -> (f64, Vec<f64>, DMatrix<f64>) {
+    let (n, e) = (opt.layout.dim, opt.layout.free);
+    for i in 0..n {
+        opt.solution.fbar[i] =
+            opt.particular[i] + (0..e).map(|j| opt.et[(j, i)] * y[j]).sum::<f64>();
+    }
+    let v = opt.assemble();
+    let mut h = opt.hess.clone();
+    for i in 0..e {
+        for j in i + 1..e {
+            h[(i, j)] = h[(j, i)];
+        }
+    }
+    (v, opt.grad.clone(), h)
+}
+
+#[test]
+fn gradient_and_hessian_match_finite_differences() {
+    for seed in 0..20u64 {
+        let mut shape = small_shape();
+        shape.disturbance = 1.0;
+        let (layout, p, basis) = instance(&shape, seed);
+        let mut opt = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+        opt.particular.copy_from_slice(&p);
+        opt.et.tr_copy_from(&basis);
+        let e = layout.free;
+        let mut rng = crate::tension::synthetic::Stream::new(seed + 100);
+        // Points both inside and outside Ω (interior and quadratic branches).
+        let y: Vec<f64> = (0..e).map(|_| rng.range(-1.5, 2.5)).collect();
+        let (v, g, h) = grad_hess_at(&mut opt, &y);
+        assert!((v - cost_at(&mut opt, &y)).abs() <= 1e-12 * v.abs().max(1.0));
+        let step = 1e-5;
+        for j in 0..e {
+            let mut yp = y.clone();
+            let mut ym = y.clone();
+            yp[j] += step;
+            ym[j] -= step;
+            let fd = (cost_at(&mut opt, &yp) - cost_at(&mut opt, &ym)) / (2.0 * step);
+            assert!(
+                (fd - g[j]).abs() <= 1e-6 * (1.0 + g[j].abs()),
+                "seed {seed}: gradient {j}: analytic {} vs fd {fd}",
+                g[j]
+            );
+            let (_, gp, _) = grad_hess_at(&mut opt, &yp);
+            let (_, gm, _) = grad_hess_at(&mut opt, &ym);
+            for i in 0..e {
+                let fd2 = (gp[i] - gm[i]) / (2.0 * step);
+                assert!(
+                    (fd2 - h[(i, j)]).abs() <= 1e-5 * (1.0 + h[(i, j)].abs()),
+                    "seed {seed}: hessian ({i},{j}): analytic {} vs fd {fd2}",
+                    h[(i, j)]
+                );
+            }
+        }
+    }
+}
+
+fn one_contact_layout(f_min: f64, f_max: f64, kappa: f64) -> ProblemLayout {
+    ProblemLayout::new(
+        1,
+        1,
+        kappa,
+        vec![ContactSpec {
+            index: vec![0],
+            mu: 0.0,
+            f_min,
+            f_max: Some(f_max),
+            torsion: None,
+            weights: None,
+        }],
+        vec![],
+    )
+}
+
+#[test]
+fn symmetric_bounds_give_the_midpoint() {
+    // f_z = y, 1 ≤ f_z ≤ 3: the barrier 1/(2(y−3)²) + 1/(2(1−y)²) is least at y = 2.
+    let layout = one_contact_layout(1.0, 3.0, 0.1);
+    let settings = Settings {
+        smoothing: 1e-9,
+        ..Settings::default()
+    };
+    let mut opt = TensionOptimizer::new(&layout, settings).unwrap();
+    let basis = DMatrix::from_element(1, 1, 1.0);
+    for start in [0.0, -5.0, 10.0] {
+        let sol = opt.solve(&[start], basis.as_view(), false).unwrap();
+        assert_eq!(sol.status, Status::Converged);
+        assert!((sol.fbar[0] - 2.0).abs() < 1e-6, "f_z = {}", sol.fbar[0]);
+        assert!((sol.y[0] - (2.0 - start)).abs() < 1e-6);
+        assert!((sol.max_sigma + 1.0).abs() < 1e-6);
+        assert!(sol.violations.is_empty());
+    }
+}
+
+#[test]
+fn contradictory_contact_and_tendon_are_infeasible() {
+    // f_z = −y must be ≥ 1 and t = y must be ≥ 1: no y does both.
+    let layout = ProblemLayout::new(
+        2,
+        1,
+        0.1,
+        vec![ContactSpec {
+            index: vec![0],
+            mu: 0.0,
+            f_min: 1.0,
+            f_max: Some(5.0),
+            torsion: None,
+            weights: None,
+        }],
+        vec![TendonSpec {
+            index: 1,
+            t_min: 1.0,
+            t_max: Some(5.0),
+            weights: None,
+        }],
+    );
+    let mut opt = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+    let basis = DMatrix::from_row_slice(2, 1, &[-1.0, 1.0]);
+    let sol = opt.solve(&[0.0, 0.0], basis.as_view(), false).unwrap();
+    assert_eq!(sol.status, Status::Infeasible);
+    assert!(sol.max_sigma > 0.0);
+    // By symmetry y* = 0: both minimum constraints are violated by 1.
+    assert!(sol.y[0].abs() < 1e-7);
+    let kinds: Vec<_> = sol.violations.iter().map(|v| v.which.kind).collect();
+    assert_eq!(
+        kinds,
+        vec![ConstraintKind::MinNormal, ConstraintKind::MinTension]
+    );
+    assert!((sol.violations[0].sigma - 1.0).abs() < 1e-7);
+    let c = sol.violations[1].constraint;
+    assert_eq!(opt.constraints()[c].item, 0);
+}
+
+#[test]
+fn warm_start_reuses_the_previous_minimizer() {
+    let mut shape = Shape::hand();
+    shape.free = 8;
+    let (layout, p, basis) = instance(&shape, 7);
+    let mut opt = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+    let cold = opt.solve(&p, basis.as_view(), false).unwrap().clone();
+    assert_eq!(cold.status, Status::Converged);
+    assert!(cold.iterations > 2);
+    // Same problem, warm: at most one step.
+    let warm = opt.solve(&p, basis.as_view(), true).unwrap();
+    assert!(warm.iterations <= 1, "{} iterations", warm.iterations);
+    assert!((warm.cost - cold.cost).abs() <= 1e-9 * cold.cost);
+    // Slightly perturbed particular solution: few steps, same answer as cold.
+    let p2: Vec<f64> = p.iter().map(|v| v * 1.001).collect();
+    let warm_iters = opt.solve(&p2, basis.as_view(), true).unwrap().iterations;
+    let warm_y = opt.solution().y.clone();
+    let cold2 = opt.solve(&p2, basis.as_view(), false).unwrap();
+    assert!(warm_iters < cold2.iterations);
+    for (a, b) in warm_y.iter().zip(&cold2.y) {
+        assert!((a - b).abs() < 1e-6);
+    }
+    // A rotated basis with the forces mode: the projection lands on the previous forces.
+    let settings = Settings {
+        warm_start_mode: WarmStartMode::Forces,
+        ..Settings::default()
+    };
+    let mut opt = TensionOptimizer::new(&layout, settings).unwrap();
+    let first = opt.solve(&p, basis.as_view(), false).unwrap().clone();
+    let flipped = -basis.clone();
+    let again = opt.solve(&p, flipped.as_view(), true).unwrap();
+    assert!(again.iterations <= 1);
+    for (a, b) in again.y.iter().zip(&first.y) {
+        assert!((a + b).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn iteration_cap_is_reported() {
+    let (layout, p, basis) = instance(&Shape::hand(), 3);
+    let settings = Settings {
+        max_iterations: 1,
+        ..Settings::default()
+    };
+    let mut opt = TensionOptimizer::new(&layout, settings).unwrap();
+    let sol = opt.solve(&p, basis.as_view(), false).unwrap();
+    assert_eq!(sol.status, Status::IterationCap);
+    assert_eq!(sol.iterations, 1);
+}
+
+#[test]
+fn bad_dimensions_are_errors() {
+    let layout = one_contact_layout(1.0, 3.0, 0.1);
+    let mut opt = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+    let basis = DMatrix::from_element(2, 1, 1.0);
+    let err = opt.solve(&[0.0], basis.as_view(), false).unwrap_err();
+    assert!(err.to_string().contains("rows of the basis E"), "{err}");
+    let ok = DMatrix::from_element(1, 1, 1.0);
+    assert!(opt.solve(&[f64::NAN], ok.as_view(), false).is_err());
+    let mut bad = layout.clone();
+    bad.kappa = -1.0;
+    assert!(TensionOptimizer::new(&bad, Settings::default()).is_err());
+}
