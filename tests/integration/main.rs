@@ -1,1 +1,2 @@
 //! Integration tests of tendon, one module per capability.
+mod tension;
