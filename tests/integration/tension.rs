@@ -22,12 +22,20 @@ fn cross_check(shape: &Shape, seeds: std::ops::Range<u64>) -> Tally {
         assert_ne!(sol.status, Status::IterationCap, "seed {seed}");
         if margin > layout.kappa {
             // Clarabel's margin exceeds κ: the barrier solution satisfies every constraint.
-            assert_eq!(sol.status, Status::Converged, "seed {seed}, margin {margin}");
+            assert_eq!(
+                sol.status,
+                Status::Converged,
+                "seed {seed}, margin {margin}"
+            );
             assert!(sol.max_sigma < 0.0 && sol.violations.is_empty());
             tally.wide += 1;
         } else if margin < 0.0 {
             // No y satisfies every constraint: the optimizer reports infeasible, with reasons.
-            assert_eq!(sol.status, Status::Infeasible, "seed {seed}, margin {margin}");
+            assert_eq!(
+                sol.status,
+                Status::Infeasible,
+                "seed {seed}, margin {margin}"
+            );
             assert!(!sol.violations.is_empty());
             // Its worst violation is at least clarabel's (−margin), up to solver tolerance.
             assert!(sol.max_sigma >= -margin - 1e-6, "seed {seed}");
@@ -37,7 +45,10 @@ fn cross_check(shape: &Shape, seeds: std::ops::Range<u64>) -> Tally {
         }
         // A barrier verdict "feasible" is a certificate (the smoothing is conservative).
         if sol.status == Status::Converged {
-            assert!(margin >= -1e-7, "seed {seed}: converged but margin {margin}");
+            assert!(
+                margin >= -1e-7,
+                "seed {seed}: converged but margin {margin}"
+            );
             assert!(-sol.max_sigma <= margin + 1e-6, "seed {seed}");
         }
     }

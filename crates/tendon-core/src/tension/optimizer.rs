@@ -11,6 +11,7 @@ use super::barrier::Barrier;
 use super::constraints::{Contact, MAX_LOCAL, Tendon};
 use super::layout::{ConstraintKind, ConstraintRef, ProblemLayout};
 use crate::error::{Result, TendonError};
+use crate::model::ForceDistribution;
 use nalgebra::{DMatrix, DMatrixView};
 use serde::{Deserialize, Serialize};
 
@@ -282,6 +283,36 @@ impl TensionOptimizer {
         }
         self.particular.copy_from_slice(particular);
         self.et.tr_copy_from(&basis);
+        self.run(warm_start);
+        Ok(&self.solution)
+    }
+
+    /// [`TensionOptimizer::solve`] for the wrench F^B (6n) of a model configuration:
+    /// f̄_p = Ḡ_K̄^R F^B (21) and E from `distribution` (whose dimensions must match the layout).
+    /// Performs no heap allocation.
+    pub fn solve_wrench(
+        &mut self,
+        distribution: &ForceDistribution,
+        wrench: &[f64],
+        warm_start: bool,
+    ) -> Result<&TensionSolution> {
+        let (n, e) = (self.layout.dim, self.layout.free);
+        check_len("rows of Ḡ_K̄^R", n, distribution.right_inverse.nrows())?;
+        check_len("columns of the basis E", e, distribution.basis.ncols())?;
+        check_len("rows of the basis E", n, distribution.basis.nrows())?;
+        if let Some(i) = wrench.iter().position(|v| !v.is_finite()) {
+            return Err(TendonError::InvalidArgument(format!(
+                "wrench entry {i} is not finite ({})",
+                wrench[i]
+            )));
+        }
+        distribution.particular_into(wrench, &mut self.particular)?;
+        self.et.tr_copy_from(&distribution.basis);
+        self.run(warm_start);
+        Ok(&self.solution)
+    }
+
+    fn run(&mut self, warm_start: bool) {
         let warm = warm_start && self.has_previous;
         if !warm {
             self.solution.y.fill(0.0);
@@ -291,7 +322,6 @@ impl TensionOptimizer {
         self.given_y = false;
         self.run_newton();
         self.has_previous = true;
-        Ok(&self.solution)
     }
 
     /// y = (EᵀE)⁻¹ Eᵀ (f̄_prev − f̄_p): the parameters of the point of the new affine set nearest to

@@ -1,0 +1,78 @@
+//! Rank decisions by SVD with a documented tolerance: a singular value counts as zero when it is
+//! at most `max(1e-10, max(rows, cols) · ε_machine) · σ_max` (numpy's `matrix_rank` convention,
+//! widened to 1e-10 relative so that round-off in products such as M B of (23) is not mistaken
+//! for a direction), or at most an absolute floor of 1e-300.
+
+use nalgebra::DMatrix;
+
+/// Relative floor of the rank tolerance.
+pub const RELATIVE: f64 = 1e-10;
+
+/// The rank tolerance for a matrix with these dimensions and largest singular value.
+pub fn rank_tolerance(rows: usize, cols: usize, sigma_max: f64) -> f64 {
+    ((rows.max(cols) as f64 * f64::EPSILON).max(RELATIVE) * sigma_max).max(1e-300)
+}
+
+/// An orthonormal basis (columns) of the null space N(A).
+pub fn null_space(a: &DMatrix<f64>) -> DMatrix<f64> {
+    let (m, n) = a.shape();
+    if n == 0 {
+        return DMatrix::zeros(0, 0);
+    }
+    // Pad to at least n rows so that the thin SVD returns all n right singular vectors.
+    let mut padded = DMatrix::zeros(m.max(n), n);
+    padded.view_mut((0, 0), (m, n)).copy_from(a);
+    let svd = padded.svd(false, true);
+    let vt = svd.v_t.expect("v_t requested");
+    let smax = svd.singular_values.max();
+    let tol = rank_tolerance(m, n, smax);
+    let cols: Vec<_> = (0..n)
+        .filter(|&k| svd.singular_values[k] <= tol)
+        .map(|k| vt.row(k).transpose())
+        .collect();
+    if cols.is_empty() {
+        DMatrix::zeros(n, 0)
+    } else {
+        DMatrix::from_columns(&cols)
+    }
+}
+
+/// An orthonormal basis (columns) of the range R(A): `colbasis` of (23).
+pub fn column_basis(a: &DMatrix<f64>) -> DMatrix<f64> {
+    let (m, n) = a.shape();
+    if m == 0 || n == 0 {
+        return DMatrix::zeros(m, 0);
+    }
+    let svd = a.clone().svd(true, false);
+    let u = svd.u.expect("u requested");
+    let smax = svd.singular_values.max();
+    let tol = rank_tolerance(m, n, smax);
+    let cols: Vec<_> = (0..svd.singular_values.len())
+        .filter(|&k| svd.singular_values[k] > tol)
+        .map(|k| u.column(k).into_owned())
+        .collect();
+    if cols.is_empty() {
+        DMatrix::zeros(m, 0)
+    } else {
+        DMatrix::from_columns(&cols)
+    }
+}
+
+/// Numerical rank with [`rank_tolerance`].
+pub fn rank(a: &DMatrix<f64>) -> usize {
+    let (m, n) = a.shape();
+    if m == 0 || n == 0 {
+        return 0;
+    }
+    let sv = a.clone().svd(false, false).singular_values;
+    let tol = rank_tolerance(m, n, sv.max());
+    sv.iter().filter(|&&s| s > tol).count()
+}
+
+/// Pseudo-inverse of a symmetric positive semidefinite matrix by SVD, with [`rank_tolerance`].
+pub fn pinv_psd(a: &DMatrix<f64>) -> DMatrix<f64> {
+    let (m, n) = a.shape();
+    let svd = a.clone().svd(true, true);
+    let tol = rank_tolerance(m, n, svd.singular_values.max());
+    svd.pseudo_inverse(tol).expect("u and v_t requested")
+}
