@@ -78,3 +78,244 @@ fn barrier_agrees_with_clarabel_on_hand_sized_instances() {
     let t = cross_check(&shape, 0..12);
     assert!(t.wide >= 3 && t.infeasible >= 3, "{t:?}");
 }
+
+mod model {
+    use nalgebra::{DMatrix, Isometry3, Vector3};
+    use tendon_core::model::frame::frame_from_axes;
+    use tendon_core::model::{Body, Connection, ConnectionKind, Model, RoutePoint, Tendon};
+    use tendon_core::tension::{Barrier, Settings, Status, TensionOptimizer};
+
+    fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
+        Isometry3::translation(x, y, z)
+    }
+
+    fn contact(
+        kind: ConnectionKind,
+        body: usize,
+        other: usize,
+        frame: Isometry3<f64>,
+    ) -> Connection {
+        Connection {
+            mu: 0.5,
+            f_min: 0.1,
+            f_max: Some(20.0),
+            stiffness: vec![1e5],
+            ..Connection::new(kind, body, other, frame)
+        }
+    }
+
+    /// One box (weight mg = 2 N) squeezed along x by two opposed point contacts with friction.
+    #[test]
+    fn box_squeezed_by_two_frictional_point_contacts() {
+        let a = 0.03;
+        let left =
+            frame_from_axes(Vector3::new(-a, 0.0, 0.0), Vector3::x(), Some(Vector3::z())).unwrap();
+        let right =
+            frame_from_axes(Vector3::new(a, 0.0, 0.0), -Vector3::x(), Some(Vector3::z())).unwrap();
+        let model = Model {
+            bodies: vec![Body::new("box", Isometry3::identity())],
+            tendons: vec![],
+            connections: vec![
+                contact(ConnectionKind::PointWithFriction, 1, 0, left),
+                contact(ConnectionKind::PointWithFriction, 1, 0, right),
+            ],
+            motors: None,
+        };
+        let mg = 2.0;
+        let wrench = [0.0, 0.0, mg, 0.0, 0.0, 0.0];
+        let dist = model.analyze(&[0.0; 6]).unwrap();
+        // Two point contacts cannot resist a moment about the line joining them: rank 5.
+        assert_eq!(dist.rank, 5);
+        // No motors: no active internal force (23); the squeeze is passive, the one direction of N(Ḡ).
+        assert_eq!(dist.basis.ncols(), 0);
+        assert_eq!(dist.internal.ncols(), 1);
+        let squeeze = dist.internal.column(0);
+        // In local coordinates (x tangent = +z of the box, z = normal): both normals, nothing else.
+        let expected = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0];
+        let sign = squeeze[2].signum();
+        for k in 0..6 {
+            assert!(
+                (sign * squeeze[k] - expected[k] / 2f64.sqrt()).abs() < 1e-12,
+                "{squeeze}"
+            );
+        }
+        let fp = dist.particular(&wrench).unwrap();
+        assert!(dist.residual(&fp, &wrench) < 1e-9);
+        // Minimum elastic energy (21): equal stiffness shares the weight equally, no squeeze.
+        assert!((fp[0] - mg / 2.0).abs() < 1e-12 && (fp[3] - mg / 2.0).abs() < 1e-12);
+        assert!(fp[2].abs() < 1e-12 && fp[5].abs() < 1e-12);
+
+        let layout = model.layout(0.05, 1);
+        let mut opt = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+        let sol = opt.solve(&fp, dist.internal.as_view(), false).unwrap();
+        assert_eq!(sol.status, Status::Converged);
+        assert!(dist.residual(&sol.fbar, &wrench) < 1e-9);
+        let (n1, n2) = (sol.fbar[2], sol.fbar[5]);
+        assert!((n1 - n2).abs() < 1e-9, "symmetric squeeze");
+        // Friction holds: the normal force exceeds mg/(2μ).
+        assert!(n1 > mg / (2.0 * 0.5));
+        // Known answer: the 1-D minimizer of the closed-form cost over the normal force N.
+        let barrier = Barrier::new(0.05);
+        let alpha = 1.0 / (1.0f64 + 0.25).sqrt();
+        let cost = |n: f64| {
+            let f = (n * n + mg * mg / 4.0).sqrt();
+            barrier.value(f - 20.0) + barrier.value(0.1 - n) + barrier.value(alpha * f - n)
+        };
+        let (mut lo, mut hi) = (0.0, 20.0);
+        for _ in 0..200 {
+            let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+            if cost(m1) < cost(m2) {
+                hi = m2;
+            } else {
+                lo = m1;
+            }
+        }
+        assert!(
+            (n1 - 0.5 * (lo + hi)).abs() < 1e-5,
+            "N = {n1}, closed form {}",
+            0.5 * (lo + hi)
+        );
+    }
+
+    /// A planar two-link finger (hinges about z) driven by three tendons.
+    fn finger() -> (Model, [f64; 3]) {
+        let (l1, l2, d) = (0.05, 0.04, 0.01);
+        let (c1, c2) = (
+            Vector3::new(l1 / 2.0, 0.0, 0.0),
+            Vector3::new(l1 + l2 / 2.0, 0.0, 0.0),
+        );
+        let on1 = |p: Vector3<f64>| RoutePoint {
+            body: 1,
+            point: (p - c1).into(),
+        };
+        let on2 = |p: Vector3<f64>| RoutePoint {
+            body: 2,
+            point: (p - c2).into(),
+        };
+        let env = |p: Vector3<f64>| RoutePoint {
+            body: 0,
+            point: p.into(),
+        };
+        let tendon = |route: Vec<RoutePoint>, motor: usize| Tendon {
+            name: String::new(),
+            route,
+            stiffness: 1e4,
+            preload: 0.0,
+            motor: Some(motor),
+            t_min: 0.1,
+            t_max: Some(50.0),
+        };
+        let (x1, x2) = (0.03, 0.02);
+        let tendons = vec![
+            // Extensor of joint 1: −d moment arm at joint 1.
+            tendon(
+                vec![
+                    env(Vector3::new(-0.05, -d, 0.0)),
+                    on1(Vector3::new(x1, -d, 0.0)),
+                ],
+                0,
+            ),
+            // Flexor of both joints: sheath on link 1, anchored on link 2 at +d.
+            tendon(
+                vec![
+                    env(Vector3::new(-0.05, d, 0.0)),
+                    on1(Vector3::new(x1, d, 0.0)),
+                    on2(Vector3::new(l1 + x2, d, 0.0)),
+                ],
+                1,
+            ),
+            // Extensor of joint 2 only: passes joint 1 on its axis line, ends at −d on link 2.
+            tendon(
+                vec![
+                    env(Vector3::new(-0.05, 0.0, 0.0)),
+                    on1(Vector3::new(x1, 0.0, 0.0)),
+                    on2(Vector3::new(l1 + x2, -d, 0.0)),
+                ],
+                2,
+            ),
+        ];
+        let hinge = |body: usize, other: usize, origin: Vector3<f64>| Connection {
+            stiffness: vec![1e5],
+            ..Connection::new(
+                ConnectionKind::Hinge,
+                body,
+                other,
+                Isometry3::translation(origin.x, origin.y, origin.z),
+            )
+        };
+        let model = Model {
+            bodies: vec![
+                Body::new("proximal", at(c1.x, 0.0, 0.0)),
+                Body::new("distal", at(c2.x, 0.0, 0.0)),
+            ],
+            tendons,
+            connections: vec![
+                hinge(1, 0, -c1),
+                hinge(2, 1, Vector3::new(-l2 / 2.0, 0.0, 0.0)),
+            ],
+            motors: None,
+        };
+        // Moment arms (joints × tendons) by hand: R = [[−d, d, 0], [0, d, −c]] with c the arm of
+        // tendon 3 at joint 2; its null vector h = (1, 1, d/c).
+        let seg = Vector3::new(x1 - l1 - x2, d, 0.0);
+        let c = d * (l1 - x1) / seg.norm();
+        (model, [1.0, 1.0, d / c])
+    }
+
+    #[test]
+    fn two_link_finger_with_three_tendons() {
+        let (model, h) = finger();
+        let theta = vec![0.0; 12];
+        let dist = model.analyze(&theta).unwrap();
+        let (s, r) = (10, 3);
+        assert_eq!(dist.gbar.shape(), (12, s + r));
+        assert_eq!(dist.rank, 12);
+        // One active internal force: the co-contraction, tensions ∝ h (Ludvig's null vector).
+        assert_eq!(dist.basis.ncols(), 1);
+        let e = dist.basis.column(0);
+        let k = e[s] / h[0];
+        for j in 0..3 {
+            assert!((e[s + j] - k * h[j]).abs() < 1e-9 * k.abs(), "{e}");
+        }
+        // Every column of E gives zero net wrench.
+        assert!((&dist.gbar * &dist.basis).amax() < 1e-9 * dist.gbar.amax());
+        // A fingertip load (0, −1, 0) N at the distal tip: F^B = −load on body 2.
+        let l2 = 0.04;
+        let wrench = [
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            1.0,
+            0.0,
+            0.0,
+            0.0,
+            l2 / 2.0,
+        ];
+        let layout = model.layout(0.05, 1);
+        assert_eq!(layout.contacts.len(), 0, "hinges are bilateral");
+        let mut opt = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+        let sol = opt.solve_wrench(&dist, &wrench, false).unwrap();
+        assert_eq!(sol.status, Status::Converged);
+        assert!(dist.residual(&sol.fbar, &wrench) < 1e-9);
+        for &t in &sol.tensions {
+            assert!(t > 0.1 && t < 50.0, "{:?}", sol.tensions);
+        }
+        // τ = Γ t (36) with one motor per tendon.
+        assert_eq!(sol.tau, sol.tensions);
+        // The particular solution alone pushes some tendon: co-contraction was needed.
+        let fp = dist.particular(&wrench).unwrap();
+        assert!(fp[s..].iter().any(|&t| t < 0.1), "{fp:?}");
+        // Flexing the finger keeps the structure: rank and e unchanged, E still internal.
+        let mut bent = vec![0.0; 12];
+        bent[5] = 0.3;
+        bent[11] = 0.5;
+        let d2 = model.analyze(&bent).unwrap();
+        assert_eq!(d2.basis.ncols(), 1);
+        assert!((&d2.gbar * &d2.basis).amax() < 1e-9 * d2.gbar.amax());
+        let _ = DMatrix::<f64>::zeros(0, 0);
+    }
+}

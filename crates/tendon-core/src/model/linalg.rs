@@ -37,15 +37,17 @@ pub fn null_space(a: &DMatrix<f64>) -> DMatrix<f64> {
     }
 }
 
-/// An orthonormal basis (columns) of the range R(A): `colbasis` of (23).
-pub fn column_basis(a: &DMatrix<f64>) -> DMatrix<f64> {
+/// An orthonormal basis (columns) of the range R(A): `colbasis` of (23). Singular values are
+/// compared with [`rank_tolerance`] of `scale` (e.g. ‖M‖ for A = M B with orthonormal B, so that
+/// a product that is zero up to round-off has rank 0), or of σ_max(A) when `scale` is `None`.
+pub fn column_basis(a: &DMatrix<f64>, scale: Option<f64>) -> DMatrix<f64> {
     let (m, n) = a.shape();
     if m == 0 || n == 0 {
         return DMatrix::zeros(m, 0);
     }
     let svd = a.clone().svd(true, false);
     let u = svd.u.expect("u requested");
-    let smax = svd.singular_values.max();
+    let smax = scale.unwrap_or_else(|| svd.singular_values.max());
     let tol = rank_tolerance(m, n, smax);
     let cols: Vec<_> = (0..svd.singular_values.len())
         .filter(|&k| svd.singular_values[k] > tol)

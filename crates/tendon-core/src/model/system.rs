@@ -261,7 +261,13 @@ impl Model {
         let right_inverse = &kdiag * gbar.transpose() * pinv_psd(&gkg);
         // (22)-(23).
         let b = null_space(&(&gbar * &stiffness_map));
-        let basis = column_basis(&(&stiffness_map * b));
+        // B has orthonormal columns, so ‖M B‖ ≤ ‖M‖: rank of M B relative to ‖M‖.
+        let scale = stiffness_map
+            .clone()
+            .svd(false, false)
+            .singular_values
+            .max();
+        let basis = column_basis(&(&stiffness_map * b), Some(scale));
         let internal = null_space(&gbar);
         Ok(ForceDistribution {
             rank: rank(&gbar),
