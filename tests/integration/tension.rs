@@ -319,3 +319,74 @@ mod model {
         let _ = DMatrix::<f64>::zeros(0, 0);
     }
 }
+
+mod files {
+    use tendon_core::tension::problem::{Problem, parse_problem};
+
+    fn load(name: &str) -> Problem {
+        let path = format!("{}/../examples/problems/{name}", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        parse_problem(&text, &path).unwrap()
+    }
+
+    #[test]
+    fn model_and_reduced_forms_agree() {
+        for (model, reduced) in [
+            ("finger_model.json", "finger_reduced.json"),
+            ("box_model.json", "box_reduced.json"),
+        ] {
+            let a = load(model).solve(true).unwrap();
+            let b = load(reduced).solve(true).unwrap();
+            assert_eq!(a.status, "converged");
+            assert!(a.residual.unwrap() < 1e-9);
+            assert_eq!(a.status, b.status);
+            for (x, y) in a.solution.iter().zip(&b.solution) {
+                assert!(
+                    (x - y).abs() < 1e-6 * (1.0 + x.abs()),
+                    "{model}: {x} vs {y}"
+                );
+            }
+            // The barrier keeps a margin below clarabel's maximum.
+            assert!(-a.max_sigma <= a.margin.unwrap() + 1e-9);
+        }
+    }
+
+    #[test]
+    fn infeasible_example_names_its_violations() {
+        let r = load("infeasible_reduced.json").solve(true).unwrap();
+        assert_eq!(r.status, "infeasible");
+        assert!(r.margin.unwrap() < 0.0);
+        let json = serde_json::to_value(&r).unwrap();
+        let kinds: Vec<&str> = json["violations"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v["kind"].as_str().unwrap())
+            .collect();
+        assert_eq!(kinds, ["min_normal", "min_tension"]);
+        for key in ["status", "y", "solution", "cost", "iterations", "max_sigma"] {
+            assert!(json.get(key).is_some(), "{key}");
+        }
+    }
+
+    #[test]
+    fn bad_files_get_clear_errors() {
+        let err = parse_problem("{\"kappa\": 1}", "p.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("p.json") && err.contains("particular"),
+            "{err}"
+        );
+        let text = r#"{"particular": [1, 2], "basis": [[1], [2, 3]], "kappa": 0.1}"#;
+        let err = parse_problem(text, "p.json")
+            .unwrap()
+            .solve(false)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("basis row 2"), "{err}");
+        let text = r#"{"particular": [1], "basis": [[1]], "kappa": 0.1, "contact": []}"#;
+        let err = parse_problem(text, "p.json").unwrap_err().to_string();
+        assert!(err.contains("contact"), "{err}");
+    }
+}

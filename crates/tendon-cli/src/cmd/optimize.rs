@@ -1,13 +1,119 @@
-//! `tendon optimize` (not yet implemented in this commit).
+//! `tendon optimize PROBLEM.json`: solves a tension-optimization problem (Gabiccini, Branchetti &
+//! Bicchi 2011, section IV) given in reduced form (f̄_p, E, limits) or model form (bodies,
+//! tendons, connections, wrench). The schemas are documented in `tendon_core::tension::problem`
+//! and in `--help`.
 
 use crate::Global;
 use crate::failure::CliError;
+use crate::output::{print_json, write_file};
+use std::path::PathBuf;
+use tendon_core::tension::problem::{ProblemReport, parse_problem};
 
 /// Arguments of `tendon optimize`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+#[command(after_long_help = SCHEMA)]
+pub struct Args {
+    /// Problem file (JSON, reduced or model form; `-` reads stdin).
+    pub problem: PathBuf,
+    /// Print the full report as JSON on stdout (status, y, solution, cost, iterations,
+    /// max_sigma, tensions, tau, violations, residual, margin).
+    #[arg(long)]
+    pub json: bool,
+    /// Also solve the max-margin SOCP with clarabel and report its margin s*.
+    #[arg(long)]
+    pub margin: bool,
+    /// Write the reduced form of the problem (f̄_p, E, limits) to this file.
+    #[arg(long, value_name = "FILE")]
+    pub write_reduced: Option<PathBuf>,
+}
+
+const SCHEMA: &str = "\
+PROBLEM FILES
+  Reduced form: {\"particular\": f̄_p (s+r numbers), \"basis\": E (s+r rows of e numbers),
+    \"kappa\": κ > 0 (N), \"contacts\": [{\"index\": [ix, iy, iz] | [ix, iy, iz, im] | [iz],
+    \"mu\", \"f_min\", \"f_max\" (optional), \"torsion\" (optional β, default 1/μ),
+    \"weights\" (optional [max, min, cone])}], \"tendons\": [{\"index\", \"t_min\",
+    \"t_max\" (optional), \"weights\" (optional [max, min])}], optional \"weights\"
+    {\"max_force\", \"min_normal\", \"friction_cone\", \"max_tension\", \"min_tension\"},
+    optional \"gamma\" (Γ rows over the tendons), optional \"settings\"
+    {\"max_iterations\", \"tolerance\", \"smoothing\", \"armijo\", \"regularization\",
+    \"warm_start_mode\", \"max_step\"}}. Indices are 0-based positions in f̄ = [f; t];
+    iz is the normal force, im the torsional moment.
+  Model form: {\"model\": {\"bodies\": [{\"name\", \"pose\": {\"origin\", \"rotation\" (rotation
+    vector) | \"z_axis\" [+ \"x_axis\"]}, \"mass\", \"inertia\"}], \"tendons\": [{\"route\":
+    [{\"body\" (0 = environment), \"point\" (in the body frame)}], \"stiffness\", \"motor\",
+    \"t_min\", \"t_max\"}], \"connections\": [{\"kind\" (frictionless_point |
+    point_with_friction | soft_finger | line_contact | hinge), \"body\", \"other\"
+    (0 = environment), \"frame\" (in the frame of body; z = normal into body), \"stiffness\",
+    \"mu\", \"f_min\", \"f_max\", \"torsion\"}], \"motors\"}, \"configuration\" (θ, 6 per body),
+    \"wrench\" (F^B, 6 per body) | \"external_wrench\" (load; F^B = −load), \"internal\"
+    (\"active\" = E of (23), default | \"all\" = N(Ḡ)), \"kappa\", \"weights\", \"settings\"}.
+OUTPUT (--json)
+  {\"status\": converged | iteration_cap | infeasible, \"y\", \"solution\" (f̄), \"cost\",
+  \"iterations\", \"max_sigma\" (< 0 when every constraint holds), \"tensions\", \"tau\" (Γt),
+  \"violations\": [{\"constraint\", \"kind\", \"item\", \"sigma\"}], \"residual\" (model form),
+  \"margin\" (with --margin)}";
 
 /// Runs `tendon optimize`.
-pub fn run(_args: &Args, _global: Global) -> Result<(), CliError> {
-    Err(CliError::input("'optimize' is not implemented yet"))
+pub fn run(args: &Args, _global: Global) -> Result<(), CliError> {
+    let (text, name) = if args.problem.as_os_str() == "-" {
+        let mut s = String::new();
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut s)?;
+        (s, "<stdin>".to_string())
+    } else {
+        let name = args.problem.display().to_string();
+        let text = std::fs::read_to_string(&args.problem)
+            .map_err(|e| CliError::input(format!("{name}: {e}")))?;
+        (text, name)
+    };
+    let problem = parse_problem(&text, &name)?;
+    if let Some(path) = &args.write_reduced {
+        let reduced = problem.to_reduced()?;
+        let mut bytes = serde_json::to_vec_pretty(&reduced)?;
+        bytes.push(b'\n');
+        write_file(path, &bytes)?;
+    }
+    let report = problem.solve(args.margin)?;
+    if args.json {
+        print_json(&report)
+    } else {
+        print_summary(&report);
+        Ok(())
+    }
+}
+
+fn print_summary(r: &ProblemReport) {
+    println!(
+        "status {}  iterations {}  cost {:.6e}  max_sigma {:.6}",
+        r.status, r.iterations, r.cost, r.max_sigma
+    );
+    if let Some(m) = r.margin {
+        println!("max-margin (clarabel) {m:.6}");
+    }
+    if let Some(res) = r.residual {
+        println!("residual |Ḡf̄ − F^B| {res:.3e}");
+    }
+    let fmt = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.4}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    println!("y        {}", fmt(&r.y));
+    println!("tensions {}", fmt(&r.tensions));
+    println!("tau      {}", fmt(&r.tau));
+    for v in &r.violations {
+        println!(
+            "violated constraint {} ({} of {} {}): sigma {:.6}",
+            v.constraint + 1,
+            v.which.kind.name(),
+            if v.which.kind.is_tendon() {
+                "tendon"
+            } else {
+                "contact"
+            },
+            v.which.item + 1,
+            v.sigma
+        );
+    }
 }
