@@ -129,7 +129,7 @@ pub struct ModelProblem {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Problem {
     /// Reduced form.
-    Reduced(ReducedProblem),
+    Reduced(Box<ReducedProblem>),
     /// Model form.
     Model(Box<ModelProblem>),
 }
@@ -180,9 +180,9 @@ pub fn parse_problem(text: &str, source_name: &str) -> Result<Problem> {
         (true, false) => Ok(Problem::Model(Box::new(
             serde_json::from_value(value).map_err(parse_err)?,
         ))),
-        (false, true) => Ok(Problem::Reduced(
+        (false, true) => Ok(Problem::Reduced(Box::new(
             serde_json::from_value(value).map_err(parse_err)?,
-        )),
+        ))),
         (true, true) => Err(TendonError::Parse {
             source_name: source_name.to_string(),
             line: 0,
