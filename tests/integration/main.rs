@@ -5,3 +5,4 @@ mod enumerate;
 mod feasibility;
 mod dexterity;
 mod inverse;
+mod tension;

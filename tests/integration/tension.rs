@@ -1,0 +1,392 @@
+//! The tension optimizer (Gabiccini et al. 2011, section IV) against the max-margin SOCP solved by
+//! clarabel, on random instances of a small size (for the count) and of the size of the
+//! three-finger hand of section VI.
+
+use tendon_core::tension::synthetic::{Shape, instance};
+use tendon_core::tension::{Settings, Status, TensionOptimizer, max_margin};
+
+#[derive(Default, Debug)]
+struct Tally {
+    wide: usize,
+    thin: usize,
+    infeasible: usize,
+}
+
+fn cross_check(shape: &Shape, seeds: std::ops::Range<u64>) -> Tally {
+    let mut tally = Tally::default();
+    for seed in seeds {
+        let (layout, p, basis) = instance(shape, seed);
+        let margin = max_margin(&layout, &p, basis.as_view()).unwrap().margin;
+        let mut opt = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+        let sol = opt.solve(&p, basis.as_view(), false).unwrap();
+        assert_ne!(sol.status, Status::IterationCap, "seed {seed}");
+        if margin > layout.kappa {
+            // Clarabel's margin exceeds κ: the barrier solution satisfies every constraint.
+            assert_eq!(
+                sol.status,
+                Status::Converged,
+                "seed {seed}, margin {margin}"
+            );
+            assert!(sol.max_sigma < 0.0 && sol.violations.is_empty());
+            tally.wide += 1;
+        } else if margin < 0.0 {
+            // No y satisfies every constraint: the optimizer reports infeasible, with reasons.
+            assert_eq!(
+                sol.status,
+                Status::Infeasible,
+                "seed {seed}, margin {margin}"
+            );
+            assert!(!sol.violations.is_empty());
+            // Its worst violation is at least clarabel's (−margin), up to solver tolerance.
+            assert!(sol.max_sigma >= -margin - 1e-6, "seed {seed}");
+            tally.infeasible += 1;
+        } else {
+            tally.thin += 1;
+        }
+        // A barrier verdict "feasible" is a certificate (the smoothing is conservative).
+        if sol.status == Status::Converged {
+            assert!(
+                margin >= -1e-7,
+                "seed {seed}: converged but margin {margin}"
+            );
+            assert!(-sol.max_sigma <= margin + 1e-6, "seed {seed}");
+        }
+    }
+    tally
+}
+
+#[test]
+fn barrier_agrees_with_clarabel_on_1000_small_instances() {
+    let shape = Shape {
+        soft_finger: 1,
+        point: 1,
+        unconstrained: 1,
+        tendons: 3,
+        free: 3,
+        disturbance: 1.2,
+    };
+    let t = cross_check(&shape, 0..1000);
+    assert!(t.wide >= 100 && t.infeasible >= 100, "{t:?}");
+}
+
+#[test]
+fn barrier_agrees_with_clarabel_on_hand_sized_instances() {
+    let shape = Shape {
+        disturbance: 1.5,
+        ..Shape::hand()
+    };
+    let t = cross_check(&shape, 0..12);
+    assert!(t.wide >= 3 && t.infeasible >= 3, "{t:?}");
+}
+
+mod model {
+    use nalgebra::{DMatrix, Isometry3, Vector3};
+    use tendon_core::model::frame::frame_from_axes;
+    use tendon_core::model::{Body, Connection, ConnectionKind, Model, RoutePoint, Tendon};
+    use tendon_core::tension::{Barrier, Settings, Status, TensionOptimizer};
+
+    fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
+        Isometry3::translation(x, y, z)
+    }
+
+    fn contact(
+        kind: ConnectionKind,
+        body: usize,
+        other: usize,
+        frame: Isometry3<f64>,
+    ) -> Connection {
+        Connection {
+            mu: 0.5,
+            f_min: 0.1,
+            f_max: Some(20.0),
+            stiffness: vec![1e5],
+            ..Connection::new(kind, body, other, frame)
+        }
+    }
+
+    /// One box (weight mg = 2 N) squeezed along x by two opposed point contacts with friction.
+    #[test]
+    fn box_squeezed_by_two_frictional_point_contacts() {
+        let a = 0.03;
+        let left =
+            frame_from_axes(Vector3::new(-a, 0.0, 0.0), Vector3::x(), Some(Vector3::z())).unwrap();
+        let right =
+            frame_from_axes(Vector3::new(a, 0.0, 0.0), -Vector3::x(), Some(Vector3::z())).unwrap();
+        let model = Model {
+            bodies: vec![Body::new("box", Isometry3::identity())],
+            tendons: vec![],
+            connections: vec![
+                contact(ConnectionKind::PointWithFriction, 1, 0, left),
+                contact(ConnectionKind::PointWithFriction, 1, 0, right),
+            ],
+            motors: None,
+        };
+        let mg = 2.0;
+        let wrench = [0.0, 0.0, mg, 0.0, 0.0, 0.0];
+        let dist = model.analyze(&[0.0; 6]).unwrap();
+        // Two point contacts cannot resist a moment about the line joining them: rank 5.
+        assert_eq!(dist.rank, 5);
+        // No motors: no active internal force (23); the squeeze is passive, the one direction of N(Ḡ).
+        assert_eq!(dist.basis.ncols(), 0);
+        assert_eq!(dist.internal.ncols(), 1);
+        let squeeze = dist.internal.column(0);
+        // In local coordinates (x tangent = +z of the box, z = normal): both normals, nothing else.
+        let expected = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0];
+        let sign = squeeze[2].signum();
+        for k in 0..6 {
+            assert!(
+                (sign * squeeze[k] - expected[k] / 2f64.sqrt()).abs() < 1e-12,
+                "{squeeze}"
+            );
+        }
+        let fp = dist.particular(&wrench).unwrap();
+        assert!(dist.residual(&fp, &wrench) < 1e-9);
+        // Minimum elastic energy (21): equal stiffness shares the weight equally, no squeeze.
+        assert!((fp[0] - mg / 2.0).abs() < 1e-12 && (fp[3] - mg / 2.0).abs() < 1e-12);
+        assert!(fp[2].abs() < 1e-12 && fp[5].abs() < 1e-12);
+
+        let layout = model.layout(0.05, 1);
+        let mut opt = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+        let sol = opt.solve(&fp, dist.internal.as_view(), false).unwrap();
+        assert_eq!(sol.status, Status::Converged);
+        assert!(dist.residual(&sol.fbar, &wrench) < 1e-9);
+        let (n1, n2) = (sol.fbar[2], sol.fbar[5]);
+        assert!((n1 - n2).abs() < 1e-9, "symmetric squeeze");
+        // Friction holds: the normal force exceeds mg/(2μ).
+        assert!(n1 > mg / (2.0 * 0.5));
+        // Known answer: the 1-D minimizer of the closed-form cost over the normal force N.
+        let barrier = Barrier::new(0.05);
+        let alpha = 1.0 / (1.0f64 + 0.25).sqrt();
+        let cost = |n: f64| {
+            let f = (n * n + mg * mg / 4.0).sqrt();
+            barrier.value(f - 20.0) + barrier.value(0.1 - n) + barrier.value(alpha * f - n)
+        };
+        let (mut lo, mut hi) = (0.0, 20.0);
+        for _ in 0..200 {
+            let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+            if cost(m1) < cost(m2) {
+                hi = m2;
+            } else {
+                lo = m1;
+            }
+        }
+        assert!(
+            (n1 - 0.5 * (lo + hi)).abs() < 1e-5,
+            "N = {n1}, closed form {}",
+            0.5 * (lo + hi)
+        );
+    }
+
+    /// A planar two-link finger (hinges about z) driven by three tendons.
+    fn finger() -> (Model, [f64; 3]) {
+        let (l1, l2, d) = (0.05, 0.04, 0.01);
+        let (c1, c2) = (
+            Vector3::new(l1 / 2.0, 0.0, 0.0),
+            Vector3::new(l1 + l2 / 2.0, 0.0, 0.0),
+        );
+        let on1 = |p: Vector3<f64>| RoutePoint {
+            body: 1,
+            point: (p - c1).into(),
+        };
+        let on2 = |p: Vector3<f64>| RoutePoint {
+            body: 2,
+            point: (p - c2).into(),
+        };
+        let env = |p: Vector3<f64>| RoutePoint {
+            body: 0,
+            point: p.into(),
+        };
+        let tendon = |route: Vec<RoutePoint>, motor: usize| Tendon {
+            name: String::new(),
+            route,
+            stiffness: 1e4,
+            preload: 0.0,
+            motor: Some(motor),
+            t_min: 0.1,
+            t_max: Some(50.0),
+        };
+        let (x1, x2) = (0.03, 0.02);
+        let tendons = vec![
+            // Extensor of joint 1: −d moment arm at joint 1.
+            tendon(
+                vec![
+                    env(Vector3::new(-0.05, -d, 0.0)),
+                    on1(Vector3::new(x1, -d, 0.0)),
+                ],
+                0,
+            ),
+            // Flexor of both joints: sheath on link 1, anchored on link 2 at +d.
+            tendon(
+                vec![
+                    env(Vector3::new(-0.05, d, 0.0)),
+                    on1(Vector3::new(x1, d, 0.0)),
+                    on2(Vector3::new(l1 + x2, d, 0.0)),
+                ],
+                1,
+            ),
+            // Extensor of joint 2 only: passes joint 1 on its axis line, ends at −d on link 2.
+            tendon(
+                vec![
+                    env(Vector3::new(-0.05, 0.0, 0.0)),
+                    on1(Vector3::new(x1, 0.0, 0.0)),
+                    on2(Vector3::new(l1 + x2, -d, 0.0)),
+                ],
+                2,
+            ),
+        ];
+        let hinge = |body: usize, other: usize, origin: Vector3<f64>| Connection {
+            stiffness: vec![1e5],
+            ..Connection::new(
+                ConnectionKind::Hinge,
+                body,
+                other,
+                Isometry3::translation(origin.x, origin.y, origin.z),
+            )
+        };
+        let model = Model {
+            bodies: vec![
+                Body::new("proximal", at(c1.x, 0.0, 0.0)),
+                Body::new("distal", at(c2.x, 0.0, 0.0)),
+            ],
+            tendons,
+            connections: vec![
+                hinge(1, 0, -c1),
+                hinge(2, 1, Vector3::new(-l2 / 2.0, 0.0, 0.0)),
+            ],
+            motors: None,
+        };
+        // Moment arms (joints × tendons) by hand: R = [[−d, d, 0], [0, d, −c]] with c the arm of
+        // tendon 3 at joint 2; its null vector h = (1, 1, d/c).
+        let seg = Vector3::new(x1 - l1 - x2, d, 0.0);
+        let c = d * (l1 - x1) / seg.norm();
+        (model, [1.0, 1.0, d / c])
+    }
+
+    #[test]
+    fn two_link_finger_with_three_tendons() {
+        let (model, h) = finger();
+        let theta = vec![0.0; 12];
+        let dist = model.analyze(&theta).unwrap();
+        let (s, r) = (10, 3);
+        assert_eq!(dist.gbar.shape(), (12, s + r));
+        assert_eq!(dist.rank, 12);
+        // One active internal force: the co-contraction, tensions ∝ h (Ludvig's null vector).
+        assert_eq!(dist.basis.ncols(), 1);
+        let e = dist.basis.column(0);
+        let k = e[s] / h[0];
+        for j in 0..3 {
+            assert!((e[s + j] - k * h[j]).abs() < 1e-9 * k.abs(), "{e}");
+        }
+        // Every column of E gives zero net wrench.
+        assert!((&dist.gbar * &dist.basis).amax() < 1e-9 * dist.gbar.amax());
+        // A fingertip load (0, −1, 0) N at the distal tip: F^B = −load on body 2.
+        let l2 = 0.04;
+        let wrench = [
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            1.0,
+            0.0,
+            0.0,
+            0.0,
+            l2 / 2.0,
+        ];
+        let layout = model.layout(0.05, 1);
+        assert_eq!(layout.contacts.len(), 0, "hinges are bilateral");
+        let mut opt = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+        let sol = opt.solve_wrench(&dist, &wrench, false).unwrap();
+        assert_eq!(sol.status, Status::Converged);
+        assert!(dist.residual(&sol.fbar, &wrench) < 1e-9);
+        for &t in &sol.tensions {
+            assert!(t > 0.1 && t < 50.0, "{:?}", sol.tensions);
+        }
+        // τ = Γ t (36) with one motor per tendon.
+        assert_eq!(sol.tau, sol.tensions);
+        // The particular solution alone pushes some tendon: co-contraction was needed.
+        let fp = dist.particular(&wrench).unwrap();
+        assert!(fp[s..].iter().any(|&t| t < 0.1), "{fp:?}");
+        // Flexing the finger keeps the structure: rank and e unchanged, E still internal.
+        let mut bent = vec![0.0; 12];
+        bent[5] = 0.3;
+        bent[11] = 0.5;
+        let d2 = model.analyze(&bent).unwrap();
+        assert_eq!(d2.basis.ncols(), 1);
+        assert!((&d2.gbar * &d2.basis).amax() < 1e-9 * d2.gbar.amax());
+        let _ = DMatrix::<f64>::zeros(0, 0);
+    }
+}
+
+mod files {
+    use tendon_core::tension::problem::{Problem, parse_problem};
+
+    fn load(name: &str) -> Problem {
+        let path = format!("{}/../examples/problems/{name}", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        parse_problem(&text, &path).unwrap()
+    }
+
+    #[test]
+    fn model_and_reduced_forms_agree() {
+        for (model, reduced) in [
+            ("finger_model.json", "finger_reduced.json"),
+            ("box_model.json", "box_reduced.json"),
+        ] {
+            let a = load(model).solve(true).unwrap();
+            let b = load(reduced).solve(true).unwrap();
+            assert_eq!(a.status, "converged");
+            assert!(a.residual.unwrap() < 1e-9);
+            assert_eq!(a.status, b.status);
+            for (x, y) in a.solution.iter().zip(&b.solution) {
+                assert!(
+                    (x - y).abs() < 1e-6 * (1.0 + x.abs()),
+                    "{model}: {x} vs {y}"
+                );
+            }
+            // The barrier keeps a margin below clarabel's maximum.
+            assert!(-a.max_sigma <= a.margin.unwrap() + 1e-9);
+        }
+    }
+
+    #[test]
+    fn infeasible_example_names_its_violations() {
+        let r = load("infeasible_reduced.json").solve(true).unwrap();
+        assert_eq!(r.status, "infeasible");
+        assert!(r.margin.unwrap() < 0.0);
+        let json = serde_json::to_value(&r).unwrap();
+        let kinds: Vec<&str> = json["violations"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v["kind"].as_str().unwrap())
+            .collect();
+        assert_eq!(kinds, ["min_normal", "min_tension"]);
+        for key in ["status", "y", "solution", "cost", "iterations", "max_sigma"] {
+            assert!(json.get(key).is_some(), "{key}");
+        }
+    }
+
+    #[test]
+    fn bad_files_get_clear_errors() {
+        let err = parse_problem("{\"kappa\": 1}", "p.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("p.json") && err.contains("particular"),
+            "{err}"
+        );
+        let text = r#"{"particular": [1, 2], "basis": [[1], [2, 3]], "kappa": 0.1}"#;
+        let err = parse_problem(text, "p.json")
+            .unwrap()
+            .solve(false)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("basis row 2"), "{err}");
+        let text = r#"{"particular": [1], "basis": [[1]], "kappa": 0.1, "contact": []}"#;
+        let err = parse_problem(text, "p.json").unwrap_err().to_string();
+        assert!(err.contains("contact"), "{err}");
+    }
+}
