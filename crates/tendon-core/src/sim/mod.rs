@@ -1,3 +1,37 @@
-//! Simulation of the three-finger hand of section VI (Gabiccini, Branchetti & Bicchi, ICRA 2011).
+//! Simulation of the three-finger hand of section VI of Gabiccini, Branchetti & Bicchi (ICRA
+//! 2011): every body a free rigid body (17), joints and contacts penalty springs (8)-(10) whose
+//! ends roll over the surfaces by Montana's equations (14)-(15), elastic tendons (6)-(7), and the
+//! controller of section V — the reference from the differential inverse kinematics (33), the
+//! computed-torque wrench (34), its distribution (35) by the tension optimizer of section IV
+//! warm-started from step to step, and τ = Γ t (36).
+//!
+//! - [`surface`]: sphere, cylinder, hyperboloid of one sheet and plane in Gauss coordinates,
+//!   with metric, curvature and torsion forms;
+//! - [`montana`]: the rolling equations and the forward kinematics of a contact;
+//! - [`hand`]: the TOML hand description (schema there; [`hand::DEFAULT_HAND`] is bundled) and
+//!   the model built from it;
+//! - [`rigid`], [`contact`], [`tendons`], [`system`]: bodies, penalty contacts, tendon routes,
+//!   the assembled Ḡ, K̄ and the dynamics step;
+//! - [`trajectory`], [`reference`], [`control`]: the ellipse, (33), and (34)-(36);
+//! - [`run`]: the loop and its summary; [`log`]: the MCAP file; [`plot`]: SVG figures.
+//!
+//! Coordinates: the twist of every body is that of its barycentric frame expressed in the palm
+//! frame {P} (θ̇_j = (v_j, ω_j)), its wrench the force and the moment about the barycentre in
+//! {P}; the paper's body-frame components differ by the adjoint of the body pose only.
+pub mod contact;
+pub mod control;
+pub mod hand;
+pub mod log;
 pub mod montana;
+pub mod plot;
+pub mod reference;
+pub mod rigid;
+pub mod run;
 pub mod surface;
+pub mod system;
+pub mod tendons;
+pub mod trajectory;
+
+pub use hand::{DEFAULT_HAND, Hand, HandSpec};
+pub use log::{LogOptions, mcap_bytes};
+pub use run::{SimOptions, SimResult, Summary, simulate};

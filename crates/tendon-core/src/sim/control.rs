@@ -1,0 +1,223 @@
+//! The controller of section V: the computed-torque wrench (34) for every body, its
+//! distribution (35) into contact forces and tendon tensions by the particular solution (21)
+//! plus the active internal forces (23) chosen by the tension optimizer of section IV
+//! ([`crate::tension::TensionOptimizer`], warm-started from step to step), and τ = Γ t (36).
+//!
+//! At each control step, with Ḡ = [G T] at the measured state and K̄ its stiffness:
+//! `W = Ḡ K̄ Ḡᵀ` (Cholesky), `f̄_p = K̄ Ḡᵀ W⁻¹ F^B` (21) and the internal-force basis
+//! `E = (I − Ḡ_K̄^R Ḡ) K̄ Γ̄ᵀ S` (23): with Γ = I the column of tendon j is what one newton of
+//! tension in tendon j becomes once the springs have redistributed it, `e_{s+j} − K̄ Ḡᵀ W⁻¹ Ḡ e_{s+j}`
+//! (the tendons' stiffness scales cancel). Its rank e is decided once at t = 0 by pivoted
+//! Gram-Schmidt (relative tolerance 1e-7) and the selection S of tendons kept: E then varies
+//! continuously and the optimizer's warm start (previous y) stays meaningful.
+
+use super::contact::ContactGeom;
+use super::hand::ConnectionKind;
+use super::reference::Reference;
+use super::rigid::{BodyState, world_inertia};
+use super::system::{State, System};
+use crate::error::{Result, TendonError};
+use crate::tension::{ContactSpec, ProblemLayout, Settings, TendonSpec, TensionOptimizer, TensionSolution};
+use nalgebra::{DMatrix, DVector, Rotation3, Vector3};
+
+/// Rank tolerance of the internal-force basis, relative to the largest column norm.
+pub const RANK_TOLERANCE: f64 = 1e-7;
+
+/// The control law (34)-(36) with its buffers.
+#[derive(Debug, Clone)]
+pub struct Controller {
+    opt: TensionOptimizer,
+    kbar: Vec<f64>,
+    selection: Vec<usize>,
+    gbar: DMatrix<f64>,
+    gdt: DMatrix<f64>,
+    w: DMatrix<f64>,
+    rhs: DMatrix<f64>,
+    y: DMatrix<f64>,
+    fp: Vec<f64>,
+    e: DMatrix<f64>,
+    geoms: Vec<ContactGeom>,
+}
+
+/// The optimizer layout of the system: one contact per connection (`[f_x, f_y, f_z, m_z]`; the
+/// tilt moment m_x of line contacts is not limited by Table I) and one tendon per tendon.
+pub fn layout(sys: &System, free: usize) -> ProblemLayout {
+    let spec = &sys.hand.spec;
+    let contacts = sys
+        .hand
+        .connections
+        .iter()
+        .zip(&sys.offsets)
+        .map(|(c, &o)| {
+            let last = o + c.kind.components() - 1;
+            ContactSpec {
+                index: vec![o, o + 1, o + 2, last],
+                mu: c.params.mu,
+                f_min: c.params.f_min,
+                f_max: Some(c.params.f_max),
+                torsion: Some(c.params.torsion),
+                weights: None,
+            }
+        })
+        .collect();
+    let tendons = (0..sys.r)
+        .map(|j| TendonSpec {
+            index: sys.s + j,
+            t_min: spec.tendons.t_min,
+            t_max: Some(spec.tendons.t_max),
+            weights: None,
+        })
+        .collect();
+    ProblemLayout::new(sys.s + sys.r, free, spec.control.kappa, contacts, tendons)
+}
+
+/// Table I values (σ₁ max force, σ₂ min normal, σ₃ friction cone) of the components `f` of a
+/// connection (in {C_i}) with its limits; σ ≤ 0 when the constraint holds.
+pub fn table_one(kind: ConnectionKind, p: &super::hand::ContactParams, f: &[f64]) -> [f64; 3] {
+    let norm = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+    let m = f[kind.components() - 1].abs();
+    let alpha = 1.0 / (1.0 + p.mu * p.mu).sqrt();
+    [norm - p.f_max, -f[2] + p.f_min, alpha * norm + p.torsion * m - f[2]]
+}
+
+impl Controller {
+    /// Builds the controller at the state `st` (decides the rank e of the internal forces).
+    pub fn new(sys: &System, st: &State) -> Result<Self> {
+        let (n6, dim) = (6 * sys.bodies(), sys.s + sys.r);
+        let mut c = Controller {
+            opt: TensionOptimizer::new(&layout(sys, 1), Settings::default())?,
+            kbar: sys.kbar(),
+            selection: (0..sys.r).collect(),
+            gbar: DMatrix::zeros(n6, dim),
+            gdt: DMatrix::zeros(dim, n6),
+            w: DMatrix::zeros(n6, n6),
+            rhs: DMatrix::zeros(n6, 1 + sys.r),
+            y: DMatrix::zeros(dim, 1 + sys.r),
+            fp: vec![0.0; dim],
+            e: DMatrix::zeros(dim, sys.r),
+            geoms: Vec::new(),
+        };
+        c.distribute(sys, st, &DVector::zeros(n6))?;
+        // Pivoted Gram-Schmidt on the columns of the full E.
+        let mut q: Vec<DVector<f64>> = Vec::new();
+        let mut chosen = Vec::new();
+        let cols: Vec<DVector<f64>> = (0..sys.r).map(|j| c.e.column(j).into_owned()).collect();
+        let scale = cols.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        loop {
+            let mut best = (0.0, usize::MAX, DVector::zeros(dim));
+            for (j, v) in cols.iter().enumerate() {
+                if chosen.contains(&j) {
+                    continue;
+                }
+                let mut r = v.clone();
+                for b in &q {
+                    r -= b * b.dot(&r);
+                }
+                let nr = r.norm();
+                if nr > best.0 {
+                    best = (nr, j, r);
+                }
+            }
+            if best.1 == usize::MAX || best.0 <= RANK_TOLERANCE * scale {
+                break;
+            }
+            chosen.push(best.1);
+            q.push(best.2 / best.0);
+        }
+        if chosen.is_empty() {
+            return Err(TendonError::Infeasible("the tendons produce no internal forces".into()));
+        }
+        chosen.sort_unstable();
+        let e = chosen.len();
+        let settings = Settings { max_iterations: sys.hand.spec.control.max_iterations, ..Settings::default() };
+        c.opt = TensionOptimizer::new(&layout(sys, e), settings)?;
+        c.selection = chosen;
+        c.rhs = DMatrix::zeros(n6, 1 + e);
+        c.y = DMatrix::zeros(dim, 1 + e);
+        c.e = DMatrix::zeros(dim, e);
+        Ok(c)
+    }
+
+    /// Number e of free parameters (columns of E).
+    pub fn free(&self) -> usize {
+        self.selection.len()
+    }
+
+    /// The tendons whose internal-force columns span E.
+    pub fn selection(&self) -> &[usize] {
+        &self.selection
+    }
+
+    /// The particular solution f̄_p of the last step.
+    pub fn particular(&self) -> &[f64] {
+        &self.fp
+    }
+
+    /// f̄_p (21) and E (23) for the wrench `fb` at the state `st`.
+    fn distribute(&mut self, sys: &System, st: &State, fb: &DVector<f64>) -> Result<()> {
+        sys.geometries(st, &mut self.geoms);
+        sys.gbar(st, &self.geoms, &mut self.gbar);
+        let (n6, dim) = self.gbar.shape();
+        for col in 0..dim {
+            let k = self.kbar[col].sqrt();
+            for row in 0..n6 {
+                self.gdt[(col, row)] = self.gbar[(row, col)] * k;
+            }
+        }
+        self.w.gemm_tr(1.0, &self.gdt, &self.gdt, 0.0);
+        let chol = self.w.clone().cholesky().ok_or_else(|| {
+            TendonError::Infeasible("Ḡ K̄ Ḡᵀ is singular: the tendons and contacts cannot balance every wrench".into())
+        })?;
+        self.rhs.column_mut(0).copy_from(fb);
+        for (c, &j) in self.selection.iter().enumerate() {
+            self.rhs.column_mut(1 + c).copy_from(&self.gbar.column(sys.s + j));
+        }
+        chol.solve_mut(&mut self.rhs);
+        self.y.gemm_tr(1.0, &self.gbar, &self.rhs, 0.0);
+        for row in 0..dim {
+            let k = self.kbar[row];
+            self.fp[row] = k * self.y[(row, 0)];
+            for c in 0..self.selection.len() {
+                self.e[(row, c)] = -k * self.y[(row, 1 + c)];
+            }
+        }
+        for (c, &j) in self.selection.iter().enumerate() {
+            self.e[(sys.s + j, c)] += 1.0;
+        }
+        Ok(())
+    }
+
+    /// One control step: the wrench (34) from the measured state `st` and the reference at step
+    /// `k`, its distribution (35) and the tensions (36) (Γ = I: τ = t).
+    pub fn step(&mut self, sys: &System, st: &State, reference: &Reference, k: usize) -> Result<&TensionSolution> {
+        let spec = &sys.hand.spec.control;
+        let fb = computed_torque(sys, &st.bodies, &reference.states[k], &reference.acc[k], spec.kp, spec.kv);
+        self.distribute(sys, st, &fb)?;
+        self.opt.solve(&self.fp, self.e.as_view(), true)
+    }
+}
+
+/// The computed-torque wrench (34) of every body, F = M(θ̈^r − K_v ė − K_p e) + C θ̇ + N, with
+/// the pose error e = (p − p^r, log(R R^rᵀ)) and ė = θ̇ − θ̇^r (6n entries).
+pub fn computed_torque(
+    sys: &System,
+    bodies: &[BodyState],
+    reference: &[BodyState],
+    acc: &[[Vector3<f64>; 2]],
+    kp: f64,
+    kv: f64,
+) -> DVector<f64> {
+    let mut fb = DVector::zeros(6 * bodies.len());
+    for (j, ((s, r), body)) in bodies.iter().zip(reference).zip(&sys.hand.bodies).enumerate() {
+        let ep = s.position() - r.position();
+        let er = Rotation3::from_matrix_unchecked(s.rotation() * r.rotation().transpose()).scaled_axis();
+        let al = acc[j][0] - kv * (s.v - r.v) - kp * ep;
+        let aa = acc[j][1] - kv * (s.w - r.w) - kp * er;
+        let inertia = world_inertia(&s.rotation(), &body.inertia);
+        let f = body.mass * (al - sys.gravity);
+        let m = inertia * aa + s.w.cross(&(inertia * s.w));
+        fb.fixed_rows_mut::<3>(6 * j).copy_from(&f);
+        fb.fixed_rows_mut::<3>(6 * j + 3).copy_from(&m);
+    }
+    fb
+}

@@ -1,0 +1,125 @@
+//! The whole-system reference θ^r(t) by the differential inverse kinematics (33),
+//! θ̇^r = B(t) θ̇_o^r: with A = Gᵀ the rigid-contact constraint Jacobian (the transpose of the
+//! contact part of Ḡ in the same coordinates), the rows of finger f involve only its three
+//! phalanges and the object, A_f θ̇_f + A_o θ̇_o = 0 with A_f square (18 × 18: 4 + 5 + 5 + 4
+//! constraints on 3 free bodies), so B stacks −A_f⁻¹ A_o per finger and the identity for the
+//! object. The reference is integrated at the control rate with a closed-loop correction
+//! (−λ times the constraint residual, λ = 0.2/h) that keeps it on the contact manifold, the
+//! contact coordinates rolled by Montana's equations (14); θ̈^r by central differences.
+
+use super::contact;
+use super::rigid::BodyState;
+use super::system::System;
+use super::trajectory::Ellipse;
+use crate::error::{Result, TendonError};
+use nalgebra::{DMatrix, DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
+
+/// Reference states (poses and twists) and accelerations at every control step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    /// Control period (s).
+    pub dt: f64,
+    /// Body states θ^r, θ̇^r at t_k = k dt.
+    pub states: Vec<Vec<BodyState>>,
+    /// Accelerations θ̈^r (linear, angular) at t_k.
+    pub acc: Vec<Vec<[Vector3<f64>; 2]>>,
+    /// Largest constraint residual met along the way (m or rad).
+    pub max_residual: f64,
+}
+
+/// Residual of connection `c` along its constrained directions.
+fn residual(kind: super::hand::ConnectionKind, g: &contact::ContactGeom, out: &mut Vec<f64>) {
+    out.extend([g.disp.x, g.disp.y, g.disp.z]);
+    for &a in kind.moment_axes() {
+        out.push(g.rot[a]);
+    }
+}
+
+/// Integrates (33) for `steps` control periods of length `dt` along the trajectory.
+pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Reference> {
+    let hand = &sys.hand;
+    let nf = hand.spec.finger.count;
+    let obj = hand.object;
+    let mut st = sys.initial_state();
+    let q0 = st.bodies[obj].pose.rotation;
+    let mut g = DMatrix::zeros(6 * sys.bodies(), sys.s + sys.r);
+    let mut geoms = Vec::new();
+    let mut res = Vec::new();
+    let lambda = 0.2 / dt;
+    let mut states = Vec::with_capacity(steps + 1);
+    let mut max_residual: f64 = 0.0;
+    for k in 0..=steps {
+        let s = traj.sample(k as f64 * dt);
+        st.bodies[obj] = BodyState {
+            pose: Isometry3::from_parts(Translation3::from(s.p), q0),
+            v: s.v,
+            w: Vector3::zeros(),
+        };
+        sys.geometries(&st, &mut geoms);
+        sys.gbar(&st, &geoms, &mut g);
+        for f in 0..nf {
+            let conns = 4 * f..4 * f + 4;
+            let (c0, c1) = (sys.offsets[4 * f], sys.offsets[4 * f + 3] + hand.connections[4 * f + 3].kind.components());
+            let m = c1 - c0;
+            res.clear();
+            for c in conns {
+                residual(hand.connections[c].kind, &geoms[c], &mut res);
+            }
+            max_residual = res.iter().fold(max_residual, |a, r| a.max(r.abs()));
+            let mut af = DMatrix::zeros(m, 18);
+            let mut rhs = DVector::zeros(m);
+            let vo = [s.v.x, s.v.y, s.v.z, 0.0, 0.0, 0.0];
+            for row in 0..m {
+                for b in 0..3 {
+                    for a in 0..6 {
+                        af[(row, 6 * b + a)] = g[(6 * (3 * f + b) + a, c0 + row)];
+                    }
+                }
+                let ao: f64 = (0..6).map(|a| g[(6 * obj + a, c0 + row)] * vo[a]).sum();
+                rhs[row] = -ao - lambda * res[row];
+            }
+            let x = af.lu().solve(&rhs).ok_or_else(|| {
+                TendonError::Infeasible(format!(
+                    "finger {} is singular at t = {:.3} s: the differential inverse kinematics (33) has no solution",
+                    f + 1,
+                    k as f64 * dt
+                ))
+            })?;
+            for b in 0..3 {
+                let body = &mut st.bodies[3 * f + b];
+                body.v = Vector3::new(x[6 * b], x[6 * b + 1], x[6 * b + 2]);
+                body.w = Vector3::new(x[6 * b + 3], x[6 * b + 4], x[6 * b + 5]);
+            }
+        }
+        states.push(st.bodies.clone());
+        // Roll the contacts and move the phalanges over one period.
+        sys.geometries(&st, &mut geoms);
+        for ((c, gm), co) in hand.connections.iter().zip(&geoms).zip(st.coords.iter_mut()) {
+            contact::advance(c.kind, gm, co, dt);
+        }
+        for b in st.bodies.iter_mut().take(3 * nf) {
+            let p = b.position() + dt * b.v;
+            let q = UnitQuaternion::from_scaled_axis(dt * b.w) * b.pose.rotation;
+            b.pose = Isometry3::from_parts(Translation3::from(p), q);
+        }
+    }
+    let acc = (0..=steps)
+        .map(|k| {
+            let (a, b) = (k.saturating_sub(1), (k + 1).min(steps));
+            let span = (b - a) as f64 * dt;
+            (0..sys.bodies())
+                .map(|j| {
+                    if j == obj {
+                        [traj.sample(k as f64 * dt).a, Vector3::zeros()]
+                    } else {
+                        [
+                            (states[b][j].v - states[a][j].v) / span,
+                            (states[b][j].w - states[a][j].w) / span,
+                        ]
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    Ok(Reference { dt, states, acc, max_residual })
+}

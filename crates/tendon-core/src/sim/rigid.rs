@@ -1,0 +1,100 @@
+//! Free rigid bodies, eq (17) per body, and the semi-implicit (symplectic) Euler step.
+//!
+//! Coordinates: the velocity of body j is the twist of its barycentric frame in {P},
+//! θ̇_j = (v_j, ω_j) (barycentre velocity and angular velocity, both in {P}); its wrench F_j is the
+//! force and the moment about the barycentre in {P}. Then (17) reads
+//! `F_j = M_j θ̈_j + C_j θ̇_j + N_j` with `M_j = blkdiag(m I, R I_B Rᵀ)`, `C_j θ̇_j = (0, ω × I ω)` and
+//! `N_j = (−m g, 0)` (gravity g), the block form (20).
+//!
+//! The step: forces at the current state, then `v ← v + h (F/m + g)`,
+//! `ω ← ω + h I⁻¹ (M − ω × I ω)`, `p ← p + h v`, `R ← exp(h ω) R`. This is symplectic Euler: for the
+//! stiff penalty springs it is stable when h ω_max < 2 for the highest contact frequency ω_max
+//! (see [`super::run`] for the figures of the default hand), and it does not add or remove energy
+//! on average, so the springs' damping is the only dissipation.
+
+use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+
+/// State of one body: pose in {P}, barycentre velocity and angular velocity in {P}.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyState {
+    /// Pose of the barycentric frame {B_j} in {P}.
+    pub pose: Isometry3<f64>,
+    /// Barycentre velocity (m/s).
+    pub v: Vector3<f64>,
+    /// Angular velocity (rad/s).
+    pub w: Vector3<f64>,
+}
+
+impl BodyState {
+    /// At rest at `pose`.
+    pub fn at_rest(pose: Isometry3<f64>) -> Self {
+        BodyState { pose, v: Vector3::zeros(), w: Vector3::zeros() }
+    }
+
+    /// Barycentre position.
+    pub fn position(&self) -> Vector3<f64> {
+        self.pose.translation.vector
+    }
+
+    /// Rotation matrix of the body frame.
+    pub fn rotation(&self) -> Matrix3<f64> {
+        *self.pose.rotation.to_rotation_matrix().matrix()
+    }
+
+    /// Velocity of the material point at `p` (in {P}).
+    pub fn point_velocity(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.v + self.w.cross(&(p - self.position()))
+    }
+}
+
+/// World inertia `R I_B Rᵀ` of a body with principal inertia `principal` along its axes.
+pub fn world_inertia(rot: &Matrix3<f64>, principal: &Vector3<f64>) -> Matrix3<f64> {
+    rot * Matrix3::from_diagonal(principal) * rot.transpose()
+}
+
+/// One semi-implicit Euler step of length `h` under the force `f` and moment `m` (about the
+/// barycentre, {P}) plus gravity `g`.
+pub fn step(
+    s: &mut BodyState,
+    mass: f64,
+    principal: &Vector3<f64>,
+    f: &Vector3<f64>,
+    m: &Vector3<f64>,
+    g: &Vector3<f64>,
+    h: f64,
+) {
+    let rot = s.rotation();
+    let inertia = world_inertia(&rot, principal);
+    let inv = rot * Matrix3::from_diagonal(&principal.map(|x| 1.0 / x)) * rot.transpose();
+    s.v += h * (f / mass + g);
+    s.w += h * (inv * (m - s.w.cross(&(inertia * s.w))));
+    let p = s.position() + h * s.v;
+    let q = UnitQuaternion::from_scaled_axis(h * s.w) * s.pose.rotation;
+    s.pose = Isometry3::from_parts(Translation3::from(p), q);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn free_fall_and_torque_free_spin() {
+        let mut s = BodyState::at_rest(Isometry3::identity());
+        let g = Vector3::new(0.0, 0.0, -9.81);
+        let h = 1e-3;
+        for _ in 0..1000 {
+            step(&mut s, 0.1, &Vector3::repeat(1e-5), &Vector3::zeros(), &Vector3::zeros(), &g, h);
+        }
+        // Symplectic Euler: z = −g h² n(n+1)/2 exactly.
+        assert!((s.position().z + 9.81 * h * h * 1000.0 * 1001.0 / 2.0).abs() < 1e-9);
+        // Spin about a principal axis keeps the angular velocity and the kinetic energy.
+        let inertia = Vector3::new(1e-5, 2e-5, 3e-5);
+        let mut s = BodyState::at_rest(Isometry3::identity());
+        s.w = Vector3::new(0.0, 0.0, 5.0);
+        for _ in 0..1000 {
+            step(&mut s, 0.1, &inertia, &Vector3::zeros(), &Vector3::zeros(), &Vector3::zeros(), h);
+        }
+        assert!((s.w - Vector3::new(0.0, 0.0, 5.0)).norm() < 1e-12);
+        assert!(s.pose.rotation.angle_to(&UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 5.0)) < 1e-9);
+    }
+}

@@ -1,0 +1,99 @@
+//! Tendon geometry: path points in {P}, lengths, the wrench columns of T (2)-(4) with the
+//! appendix rules (37)-(38) for frictionless sheaths, and the elastic tension (6)-(7).
+//!
+//! A tendon path P_0 (the motor sheath on the palm), P_1, …, P_m (the anchor) pulls every point
+//! towards its neighbours: the body holding P_a feels `t (u_{a,a-1} + u_{a,a+1})` at P_a, with
+//! `u_{a,b}` the unit vector from P_a to P_b (the anchor only `t u_{m,m-1}`). For a sheath this is
+//! (38) with the two unit vectors summed (the printed (38) normalizes their sum, which equals it
+//! only for equal segment lengths; the sum is the exact frictionless-sheath force).
+//!
+//! Elasticity: the motor sets the rest length q; the tension is `t = k (L(θ) − q)` while positive,
+//! zero when slack — the finite form of (6)-(7) with δx_t = L − L̂ and t̂ = k (L̂ − q).
+
+use super::hand::TendonRoute;
+use super::rigid::BodyState;
+use nalgebra::Vector3;
+
+/// Maximum path points of a tendon (palm sheath, sheaths, anchor).
+pub const MAX_POINTS: usize = 8;
+
+/// Path points in {P}, with their bodies; returns the number of points.
+pub fn world_points(
+    route: &TendonRoute,
+    bodies: &[BodyState],
+    out: &mut [(Option<usize>, Vector3<f64>); MAX_POINTS],
+) -> usize {
+    for (n, (b, p)) in route.points.iter().enumerate() {
+        let world = match b {
+            Some(j) => (bodies[*j].pose * nalgebra::Point3::from(*p)).coords,
+            None => *p,
+        };
+        out[n] = (*b, world);
+    }
+    route.points.len()
+}
+
+/// Length of the path (m).
+pub fn length(points: &[(Option<usize>, Vector3<f64>)]) -> f64 {
+    points.windows(2).map(|w| (w[1].1 - w[0].1).norm()).sum()
+}
+
+/// Calls `apply(body, point, unit_force)` for every force a unit tension exerts on a body
+/// (segments between two points of the same body cancel and are skipped).
+pub fn for_each_unit_force(
+    points: &[(Option<usize>, Vector3<f64>)],
+    mut apply: impl FnMut(usize, &Vector3<f64>, Vector3<f64>),
+) {
+    for w in points.windows(2) {
+        let ((ba, pa), (bb, pb)) = (w[0], w[1]);
+        if ba == bb {
+            continue;
+        }
+        let u = (pb - pa).normalize();
+        if let Some(a) = ba {
+            apply(a, &pa, u);
+        }
+        if let Some(b) = bb {
+            apply(b, &pb, -u);
+        }
+    }
+}
+
+/// Elastic tension (7) for the path length `l`, rest length `q` and stiffness `k` (N).
+pub fn tension(l: f64, q: f64, k: f64) -> f64 {
+    (k * (l - q)).max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Isometry3;
+
+    #[test]
+    fn sheath_force_is_the_sum_of_unit_vectors_and_balances() {
+        let bodies = [BodyState::at_rest(Isometry3::translation(0.0, 0.0, 0.05))];
+        let route = TendonRoute {
+            name: "t".into(),
+            points: vec![
+                (None, Vector3::new(0.01, 0.0, 0.0)),
+                (Some(0), Vector3::new(0.005, 0.0, -0.01)),
+                (Some(0), Vector3::new(0.005, 0.0, 0.01)),
+            ],
+        };
+        let mut pts = [(None, Vector3::zeros()); MAX_POINTS];
+        let n = world_points(&route, &bodies, &mut pts);
+        assert_eq!(n, 3);
+        let mut total = Vector3::zeros();
+        for_each_unit_force(&pts[..n], |b, _, f| {
+            assert_eq!(b, 0);
+            total += f;
+        });
+        // The body is pulled towards the palm sheath along the first segment only.
+        let u = (pts[0].1 - pts[1].1).normalize();
+        assert!((total - u).norm() < 1e-12);
+        let l = length(&pts[..n]);
+        assert!((l - ((0.005f64).powi(2) + 0.04f64.powi(2)).sqrt() - 0.02).abs() < 1e-12);
+        assert_eq!(tension(l, l + 1e-3, 1e4), 0.0);
+        assert!((tension(l, l - 1e-3, 1e4) - 10.0).abs() < 1e-9);
+    }
+}
