@@ -1,13 +1,119 @@
-//! `tendon check` (not yet implemented in this commit).
+//! `tendon check FILE [--json]`: feasibility verdict, reason, rank, margin, passive tendons and
+//! warnings of a structure matrix (JSON or text form; `-` reads stdin). Exit status 0 whatever
+//! the verdict, 2 on bad input.
+//!
+//! `--json` prints the [`FeasibilityReport`] object: "n", "m", "feasible", "rank", "margin",
+//! "null_vector", "passive_tendons", "active_tendons" (0-based), "reason" (null when feasible,
+//! else {"kind", ..., "message"}), "certificate", "warnings", "normalized", "method", and
+//! "name" when the input has one.
 
 use crate::Global;
 use crate::failure::CliError;
+use crate::output::print_json;
+use tendon_core::StructureMatrix;
+use tendon_core::feasibility::diagnosis::format_vector;
+use tendon_core::feasibility::{FeasibilityReport, check};
+use tendon_core::matrix::read_path;
 
 /// Arguments of `tendon check`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Structure matrix: JSON {"matrix": [[...]]} or text (one tendon per line), `-` for stdin.
+    pub file: String,
+    /// Print the report as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// Runs `tendon check`.
-pub fn run(_args: &Args, _global: Global) -> Result<(), CliError> {
-    Err(CliError::input("'check' is not implemented yet"))
+pub fn run(args: &Args, _global: Global) -> Result<(), CliError> {
+    let a = read_path(&args.file)?;
+    let report = check(&a)?;
+    if args.json {
+        let mut value = serde_json::to_value(&report)?;
+        if let (Some(name), Some(obj)) = (&a.name, value.as_object_mut()) {
+            obj.insert("name".into(), name.clone().into());
+        }
+        print_json(&value)
+    } else {
+        print!("{}", table(&a, &report));
+        Ok(())
+    }
+}
+
+fn names(given: &Option<Vec<String>>, prefix: &str, count: usize) -> Vec<String> {
+    given
+        .clone()
+        .unwrap_or_else(|| (1..=count).map(|k| format!("{prefix}{k}")).collect())
+}
+
+fn entry(x: f64) -> String {
+    match x {
+        1.0 => "+1".into(),
+        -1.0 => "-1".into(),
+        0.0 => "0".into(),
+        _ => format!("{x}"),
+    }
+}
+
+/// The readable report: the matrix with tendon and joint names, then the findings.
+fn table(a: &StructureMatrix, r: &FeasibilityReport) -> String {
+    let joints = names(&a.joint_names, "q", a.n());
+    let tendons = names(&a.tendon_names, "t", a.m());
+    let cells: Vec<Vec<String>> = (0..a.m())
+        .map(|j| a.row(j).iter().map(|&x| entry(x)).collect())
+        .collect();
+    let width = joints
+        .iter()
+        .map(String::len)
+        .chain(cells.iter().flatten().map(String::len))
+        .max()
+        .unwrap_or(1);
+    let label = tendons.iter().map(String::len).max().unwrap_or(1);
+    let mut out = String::new();
+    if let Some(name) = &a.name {
+        out += &format!("{name}\n");
+    }
+    out += &format!("{} tendons x {} joints (rows = tendons)\n", r.m, r.n);
+    out += &format!("{:label$}", "");
+    for q in &joints {
+        out += &format!("  {q:>width$}");
+    }
+    out += "\n";
+    for (t, row) in tendons.iter().zip(&cells) {
+        out += &format!("{t:label$}");
+        for c in row {
+            out += &format!("  {c:>width$}");
+        }
+        out += "\n";
+    }
+    out += &format!(
+        "verdict:  {}\n",
+        if r.feasible { "feasible" } else { "infeasible" }
+    );
+    if let Some(reason) = &r.reason {
+        out += &format!("reason:   {}\n", reason.message);
+    }
+    out += &format!("rank:     {} of {}\n", r.rank, r.n);
+    out += &format!("margin:   {:.6}\n", r.margin);
+    if let Some(h) = &r.null_vector {
+        out += &format!("h > 0:    {} (Aᵀh = 0)\n", format_vector(h));
+    }
+    let passive: Vec<&str> = r
+        .passive_tendons
+        .iter()
+        .map(|&j| tendons[j].as_str())
+        .collect();
+    out += &format!(
+        "passive:  {}\n",
+        if passive.is_empty() {
+            "none".to_string()
+        } else {
+            passive.join(", ")
+        }
+    );
+    for w in &r.warnings {
+        out += &format!("warning:  {w}\n");
+    }
+    out
 }

@@ -323,7 +323,11 @@ impl Wedge {
                 let x = i64::from(r[c]);
                 if x != 0 {
                     let minor = w[self.position[(mask & !(1 << c)) as usize]];
-                    sum += if (k + t) % 2 == 0 { x * minor } else { -x * minor };
+                    sum += if (k + t) % 2 == 0 {
+                        x * minor
+                    } else {
+                        -x * minor
+                    };
                 }
                 t += 1;
             }

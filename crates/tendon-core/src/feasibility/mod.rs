@@ -2,11 +2,22 @@
 //! produced with tendon forces `f ≥ 0`, `Aᵀf = τ` (Definition 1, eqs 16-17)?
 //!
 //! - [`directions`]: the exact fast path for normalized matrices with n ≤ 5 (a precomputed
-//!   table of directions and bitsets, proof in its docs), used by the enumerator;
-//! - [`exact`]: exact integer linear algebra and the exact test for any n (no table).
+//!   table of directions and bitsets; the proof is in its docs), used by the enumerator;
+//! - [`exact`]: exact integer linear algebra and the exact test for any n (no table);
+//! - [`lp`]: the LP paths for real matrices: Algorithm 2 (Lemma 4) and the one-LP form of
+//!   Lemma 3 with its margin;
+//! - [`diagnosis`]: why an infeasible structure fails (Lemmas 5, 8, eqs 26-28);
+//! - [`passive`]: active and passive tendons;
+//! - [`report`]: [`check`], the whole report of `tendon check`.
 
+pub mod diagnosis;
 pub mod directions;
 pub mod exact;
+pub mod lp;
+pub mod passive;
+pub mod report;
 
+pub use diagnosis::{Infeasibility, Reason};
 pub use directions::{DirectionTable, is_feasible_exact, vector_index};
 pub use exact::{exact_certificate, is_feasible_general};
+pub use report::{FeasibilityReport, Method, check, is_feasible};

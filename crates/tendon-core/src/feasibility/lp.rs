@@ -1,0 +1,202 @@
+//! LP paths of feasibility for general (real) structure matrices, via clarabel
+//! ([`ConicProblem`]). Interior-point solutions sit about 1e-8 inside their bounds, so every
+//! verdict compares with a tolerance ([`MARGIN_TOL`], [`rank_tolerance`]).
+//!
+//! - Algorithm 2 (Lemma 4, eqs 24-25): `A` is feasible iff each of the 2n LPs `Aᵀf = ±e_i`,
+//!   `f ≥ 0` has a solution ([`is_feasible_algorithm2`]).
+//! - Lemma 3 (Lemmas 1-2, eqs 18, 20): feasible iff rank `A` = n and some `h > 0` (strictly) has
+//!   `Aᵀh = 0`; one LP decides the second part, the **margin** ([`margin`]):
+//!   `t* = max t  s.t.  Aᵀh = 0,  h_j ≥ t,  −1 ≤ h_j ≤ 1`.
+//!   `t* ∈ [0, 1]` (h = 0, t = 0 is admissible); `t* > 0` iff a strictly positive null vector
+//!   exists, and then `h/t*` balances every tendon at unit pretension or more with the largest
+//!   internal force normalized to 1. It does not change when `A` is scaled (radii in metres), but
+//!   it does when single tendons are rescaled. The report sets the margin to 0 when rank `A` < n
+//!   (infeasible by Lemma 1 whatever `t*`), so that "feasible ⇔ margin > 0".
+
+use crate::conic::{ConicProblem, ConicStatus};
+use crate::error::{Result, TendonError};
+use crate::matrix::StructureMatrix;
+
+/// A margin at or below this is treated as 0 (interior-point accuracy is about 1e-8; the margin
+/// of a feasible normalized matrix with n ≤ 6 is at least 1/32, that of eq (34) with n = 6).
+pub const MARGIN_TOL: f64 = 1e-6;
+
+/// The optimum of the margin LP: `t*` and an optimal `h` (`‖h‖∞ ≤ 1`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Margin {
+    /// `t* = max min_j h_j` over null vectors `Aᵀh = 0` with `‖h‖∞ ≤ 1`.
+    pub margin: f64,
+    /// An optimal `h` (one entry per tendon).
+    pub null_vector: Vec<f64>,
+}
+
+/// Singular values below this are zero: `max(m, n) · 1e-10 · σ_max` (at least 1e-12).
+pub fn rank_tolerance(a: &StructureMatrix) -> f64 {
+    let s = a.to_dmatrix().singular_values();
+    let top = s.iter().copied().fold(0.0, f64::max);
+    (a.m().max(a.n()) as f64 * 1e-10 * top).max(1e-12)
+}
+
+/// Numerical rank of `A` (SVD, [`rank_tolerance`]).
+pub fn numerical_rank(a: &StructureMatrix) -> usize {
+    let tol = rank_tolerance(a);
+    a.to_dmatrix()
+        .singular_values()
+        .iter()
+        .filter(|&&s| s > tol)
+        .count()
+}
+
+/// Whether `Aᵀf = τ` has a solution `f ≥ 0` (one LP of Algorithm 2, eqs 24-25 with τ = ±e_i).
+pub fn reachable(a: &StructureMatrix, tau: &[f64]) -> Result<bool> {
+    if tau.len() != a.n() {
+        return Err(TendonError::Dimension {
+            what: "torque".into(),
+            expected: a.n(),
+            found: tau.len(),
+        });
+    }
+    let m = a.m();
+    let mut lp = ConicProblem::new(m);
+    lp.minimize(&vec![1.0; m]);
+    for (i, &t) in tau.iter().enumerate() {
+        let col: Vec<f64> = (0..m).map(|j| a.get(j, i)).collect();
+        lp.eq(&col, t);
+    }
+    for j in 0..m {
+        lp.bound(j, 0.0, f64::INFINITY);
+    }
+    Ok(lp.solve()?.status == ConicStatus::Optimal)
+}
+
+/// The first unit torque `±e_i` (as `(joint, sign)`) that no `f ≥ 0` produces, or `None` when
+/// all 2n are reachable (Algorithm 2: then `A` is feasible by Lemma 4).
+pub fn unreachable_unit_torque(a: &StructureMatrix) -> Result<Option<(usize, f64)>> {
+    for i in 0..a.n() {
+        for sign in [1.0, -1.0] {
+            let mut tau = vec![0.0; a.n()];
+            tau[i] = sign;
+            if !reachable(a, &tau)? {
+                return Ok(Some((i, sign)));
+            }
+        }
+    }
+    Ok(None)
+}
+
+/// Feasibility by Algorithm 2 (Lemma 4): 2n LPs.
+pub fn is_feasible_algorithm2(a: &StructureMatrix) -> Result<bool> {
+    unreachable_unit_torque(a).map(|u| u.is_none())
+}
+
+/// The margin LP of Lemma 3 (see the module docs).
+pub fn margin(a: &StructureMatrix) -> Result<Margin> {
+    let m = a.m();
+    let mut lp = ConicProblem::new(m + 1);
+    let mut q = vec![0.0; m + 1];
+    q[m] = -1.0;
+    lp.minimize(&q);
+    for i in 0..a.n() {
+        let mut row: Vec<f64> = (0..m).map(|j| a.get(j, i)).collect();
+        row.push(0.0);
+        lp.eq(&row, 0.0);
+    }
+    for j in 0..m {
+        let mut row = vec![0.0; m + 1];
+        row[m] = 1.0;
+        row[j] = -1.0;
+        lp.le(&row, 0.0);
+        lp.bound(j, -1.0, 1.0);
+    }
+    let sol = lp.solve()?;
+    if sol.status != ConicStatus::Optimal {
+        return Err(TendonError::Solver(format!(
+            "margin LP ended {:?} although h = 0, t = 0 is admissible",
+            sol.status
+        )));
+    }
+    Ok(Margin {
+        margin: sol.x[m].max(0.0),
+        null_vector: sol.x[..m].to_vec(),
+    })
+}
+
+/// Feasibility by the one-LP form of Lemma 3: rank `A` = n and margin > [`MARGIN_TOL`].
+pub fn is_feasible_lemma3(a: &StructureMatrix) -> Result<bool> {
+    Ok(numerical_rank(a) == a.n() && margin(a)?.margin > MARGIN_TOL)
+}
+
+/// A certificate of infeasibility for a real matrix: `c ≠ 0` with `A c ≥ 0` (up to solver
+/// accuracy), scaled to `‖c‖∞ = 1`, or `None` when `A` is feasible. Rank-deficient `A`: the
+/// right singular vector of the smallest singular value (`A c ≈ 0`). Full rank: the LP
+/// `A c ≥ 0, Σ_j (A c)_j = 1` (bounded because `A` has full column rank; solvable iff infeasible).
+pub fn lp_certificate(a: &StructureMatrix) -> Result<Option<Vec<f64>>> {
+    let (m, n) = (a.m(), a.n());
+    let dm = a.to_dmatrix();
+    if numerical_rank(a) < n {
+        let svd = dm.clone().svd(false, true);
+        let v_t = svd.v_t.expect("requested V");
+        let k = (0..svd.singular_values.len())
+            .min_by(|&x, &y| svd.singular_values[x].total_cmp(&svd.singular_values[y]))
+            .filter(|_| m >= n);
+        // With m < n the null space is not spanned by the listed singular vectors; project a
+        // unit vector off the row space instead.
+        let c: Vec<f64> = match k {
+            Some(k) => v_t.row(k).iter().copied().collect(),
+            None => null_vector_short(&dm),
+        };
+        return Ok(Some(unit_inf(c)));
+    }
+    let mut lp = ConicProblem::new(n);
+    for j in 0..m {
+        lp.ge(a.row(j), 0.0);
+    }
+    let sum: Vec<f64> = (0..n).map(|i| (0..m).map(|j| a.get(j, i)).sum()).collect();
+    lp.eq(&sum, 1.0);
+    let sol = lp.solve()?;
+    Ok((sol.status == ConicStatus::Optimal).then(|| unit_inf(sol.x)))
+}
+
+/// A unit null vector of a wide (m < n) matrix: the unit vector e_i with the largest residual
+/// after projection onto the row space.
+fn null_vector_short(dm: &nalgebra::DMatrix<f64>) -> Vec<f64> {
+    let n = dm.ncols();
+    let pinv = dm
+        .clone()
+        .pseudo_inverse(1e-12)
+        .expect("pseudo-inverse with a nonnegative epsilon");
+    let proj = &pinv * dm;
+    let (best, _) = (0..n)
+        .map(|i| (i, 1.0 - proj[(i, i)]))
+        .fold((0, f64::MIN), |b, x| if x.1 > b.1 { x } else { b });
+    (0..n)
+        .map(|k| f64::from(u8::from(k == best)) - proj[(k, best)])
+        .collect()
+}
+
+fn unit_inf(c: Vec<f64>) -> Vec<f64> {
+    let top = c.iter().fold(0.0f64, |t, x| t.max(x.abs()));
+    if top > 0.0 {
+        c.iter().map(|x| x / top).collect()
+    } else {
+        c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn antagonistic_pair_and_single_tendon() {
+        let pair = StructureMatrix::from_rows(&[vec![0.02], vec![-0.01]]).unwrap();
+        assert!(is_feasible_algorithm2(&pair).unwrap());
+        assert!(is_feasible_lemma3(&pair).unwrap());
+        // h ∝ (1, 2) (0.02·1 = 0.01·2): max min h = 0.5 with ‖h‖∞ = 1.
+        assert!((margin(&pair).unwrap().margin - 0.5).abs() < 1e-6);
+        let single = StructureMatrix::from_rows(&[vec![-1.0]]).unwrap();
+        assert_eq!(unreachable_unit_torque(&single).unwrap(), Some((0, 1.0)));
+        let c = lp_certificate(&single).unwrap().unwrap();
+        assert!(c[0] < 0.0);
+    }
+}
