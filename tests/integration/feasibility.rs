@@ -1,10 +1,14 @@
 //! Feasibility (Ludvig 5.1): the exact table path, the general exact path and the LP paths agree
 //! on random normalized matrices and on the paper's examples.
 
+use proptest::prelude::*;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
-use tendon_core::NormalizedMatrix;
-use tendon_core::feasibility::{DirectionTable, exact, is_feasible_exact, vector_index};
+use tendon_core::feasibility::{
+    DirectionTable, Method, Reason, check, exact, is_feasible_exact, lp, vector_index,
+};
+use tendon_core::matrix::{parse_str, read_path};
+use tendon_core::{NormalizedMatrix, StructureMatrix};
 
 /// A random m×n matrix with entries uniform in {-1, 0, 1} (zero and equal rows allowed).
 fn random_normalized(rng: &mut StdRng, m: usize, n: usize) -> NormalizedMatrix {
@@ -124,4 +128,238 @@ fn paper_examples_exact() {
             assert!(!is_feasible_exact(&NormalizedMatrix::from_rows(&rows).unwrap()).unwrap());
         }
     }
+}
+
+fn structure(a: &NormalizedMatrix) -> StructureMatrix {
+    StructureMatrix::from(a)
+}
+
+/// LP paths (Algorithm 2 and Lemma 3) vs the exact table path on 2000 random normalized
+/// matrices (each LP costs tens of µs even in a debug build; 2n + 1 of them per matrix).
+#[test]
+fn lp_paths_agree_with_exact() {
+    let mut rng = StdRng::seed_from_u64(3);
+    let mut both = [0usize; 2];
+    for _ in 0..2000 {
+        let n = rng.random_range(1..=4);
+        let m = rng.random_range(n..=2 * n + 1);
+        let a = random_normalized(&mut rng, m, n);
+        let exact = is_feasible_exact(&a).unwrap();
+        let s = structure(&a);
+        assert_eq!(lp::is_feasible_algorithm2(&s).unwrap(), exact, "{a:?}");
+        assert_eq!(lp::is_feasible_lemma3(&s).unwrap(), exact, "{a:?}");
+        both[usize::from(exact)] += 1;
+    }
+    assert!(both[0] > 200 && both[1] > 200, "{both:?}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+    /// The report agrees with the exact verdict; its certificate satisfies A c ≥ 0; passive
+    /// tendons are exactly those whose removal leaves a feasible structure.
+    #[test]
+    fn report_is_consistent(n in 1usize..=4, extra in 0usize..=4, seed in any::<u64>()) {
+        let mut rng = StdRng::seed_from_u64(seed);
+        let a = random_normalized(&mut rng, n + extra, n);
+        let r = check(&structure(&a)).unwrap();
+        prop_assert_eq!(r.feasible, is_feasible_exact(&a).unwrap());
+        prop_assert_eq!(r.feasible, r.margin > lp::MARGIN_TOL);
+        prop_assert_eq!(r.reason.is_none(), r.feasible);
+        if let Some(c) = &r.certificate {
+            prop_assert!(c.iter().any(|&x| x != 0.0));
+            for j in 0..a.m() {
+                let ac: f64 = a.row(j).iter().zip(c).map(|(&x, y)| f64::from(x) * y).sum();
+                prop_assert!(ac >= -1e-9);
+            }
+        }
+        for j in 0..a.m() {
+            let rows: Vec<Vec<i8>> = (0..a.m()).filter(|&k| k != j).map(|k| a.row(k).to_vec()).collect();
+            let without = rows.is_empty().then_some(false).unwrap_or_else(|| {
+                is_feasible_exact(&NormalizedMatrix::from_rows(&rows).unwrap()).unwrap()
+            });
+            prop_assert_eq!(r.passive_tendons.contains(&j), r.feasible && without);
+            prop_assert_eq!(r.active_tendons.contains(&j), !r.passive_tendons.contains(&j));
+        }
+    }
+}
+
+fn example(name: &str) -> StructureMatrix {
+    let path = format!("{}/../examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    read_path(&path).unwrap()
+}
+
+#[test]
+fn bundled_examples() {
+    let fig1 = check(&example("fig1")).unwrap();
+    assert!(!fig1.feasible);
+    assert_eq!(fig1.certificate, Some(vec![-1.0]));
+    assert!(matches!(
+        fig1.reason.unwrap().reason,
+        Reason::TooFewTendons { m: 1, n: 1 }
+    ));
+    for name in [
+        "eq1",
+        "eq7",
+        "eq8",
+        "eq32",
+        "eq38_n3",
+        "eq47_n3",
+        "family34_n3",
+    ] {
+        let r = check(&example(name)).unwrap();
+        assert!(r.feasible, "{name}");
+        assert_eq!(r.method, Method::ExactTable);
+        assert!(r.warnings.is_empty());
+    }
+}
+
+/// (34) for n = 1..6: feasible, strictly positive null vector h ∝ (1, 1, 2, 4, …, 2ⁿ⁻¹) (the
+/// extracted (35) drops the leading 1), margin 1/2ⁿ⁻¹, and every tendon active (m = n + 1).
+/// (38) and (47) for n = 1..6 are feasible too; n = 6 goes through the general exact path.
+#[test]
+fn paper_families() {
+    for n in 1..=6usize {
+        let r = check(&structure(&family34(n))).unwrap();
+        assert!(r.feasible, "(34) n = {n}");
+        let top = 2f64.powi(n as i32 - 1);
+        let expected: Vec<f64> = (0..=n)
+            .map(|k| 2f64.powi(k as i32 - 1).max(1.0) / top)
+            .collect();
+        let h = r.null_vector.unwrap();
+        for (x, y) in h.iter().zip(&expected) {
+            assert!(
+                (x - y).abs() < 1e-6,
+                "n = {n}: h = {h:?}, expected {expected:?}"
+            );
+        }
+        assert!((r.margin - 1.0 / top).abs() < 1e-6);
+        assert!(r.passive_tendons.is_empty());
+        assert_eq!(
+            r.method,
+            if n <= 5 {
+                Method::ExactTable
+            } else {
+                Method::ExactGeneral
+            }
+        );
+        let eq38: Vec<Vec<f64>> = std::iter::once(vec![1.0; n])
+            .chain((0..n).map(|k| (0..n).map(|i| if i == k { -1.0 } else { 0.0 }).collect()))
+            .collect();
+        assert!(
+            check(&StructureMatrix::from_rows(&eq38).unwrap())
+                .unwrap()
+                .feasible
+        );
+        let eq47: Vec<Vec<f64>> = (0..2 * n)
+            .map(|t| {
+                (0..n)
+                    .map(|i| {
+                        if i <= t / 2 {
+                            if t % 2 == 0 { 1.0 } else { -1.0 }
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        assert!(
+            check(&StructureMatrix::from_rows(&eq47).unwrap())
+                .unwrap()
+                .feasible
+        );
+    }
+}
+
+#[test]
+fn diagnoses_name_the_failure() {
+    let rows = |r: &[&[f64]]| {
+        StructureMatrix::from_rows(&r.iter().map(|x| x.to_vec()).collect::<Vec<_>>()).unwrap()
+    };
+    // Lemma 5: joint 2 is never pulled negatively.
+    let r = check(&rows(&[&[1.0, 1.0], &[-1.0, 0.0], &[0.0, 1.0]])).unwrap();
+    assert_eq!(
+        r.reason.unwrap().reason,
+        Reason::OneWayJoint {
+            joint: 1,
+            unreachable_sign: -1
+        }
+    );
+    // Synergy (eq 26): the two joints always move together, c ∝ (1, −1).
+    let r = check(&rows(&[
+        &[1.0, 1.0],
+        &[-1.0, -1.0],
+        &[1.0, 1.0],
+        &[-1.0, -1.0],
+    ]))
+    .unwrap();
+    let Reason::Synergetic {
+        rank,
+        joints,
+        dependency,
+    } = r.reason.unwrap().reason
+    else {
+        panic!()
+    };
+    assert_eq!((rank, joints), (1, vec![0, 1]));
+    assert_eq!(dependency[0], -dependency[1]);
+    // Limited (eqs 27-28): full rank, both signs in every column, but τ = (−1, −1) is out of
+    // reach: c = (1, 1) has A c = (2, 0, 0) ≥ 0.
+    let r = check(&rows(&[&[1.0, 1.0], &[-1.0, 1.0], &[1.0, -1.0]])).unwrap();
+    let Reason::Limited { joints, direction } = r.reason.unwrap().reason else {
+        panic!()
+    };
+    assert_eq!(joints, vec![0, 1]);
+    assert_eq!(direction, vec![1.0, 1.0]);
+    // Parallel and zero tendons: warnings; each of two parallel tendons is passive.
+    let r = check(&rows(&[
+        &[1.0, 0.0],
+        &[1.0, 0.0],
+        &[-1.0, 0.0],
+        &[0.0, 1.0],
+        &[0.0, -1.0],
+        &[0.0, 0.0],
+    ]))
+    .unwrap();
+    assert!(r.feasible);
+    assert_eq!(r.passive_tendons, vec![0, 1, 5]);
+    assert_eq!(r.warnings.len(), 2);
+}
+
+/// Real (general) matrices go through the LP path: signed pulley radii in metres.
+#[test]
+fn real_matrices_by_lp() {
+    let r =
+        StructureMatrix::from_rows(&[vec![0.012, 0.008], vec![-0.010, 0.008], vec![0.0, -0.009]])
+            .unwrap();
+    let rep = check(&r).unwrap();
+    assert!(rep.feasible);
+    assert_eq!(rep.method, Method::Lp);
+    assert!(lp::is_feasible_algorithm2(&r).unwrap());
+    let h = rep.null_vector.unwrap();
+    let residual: Vec<f64> = (0..2)
+        .map(|i| (0..3).map(|j| r.get(j, i) * h[j]).sum::<f64>())
+        .collect();
+    assert!(residual.iter().all(|x| x.abs() < 1e-9), "{residual:?}");
+    assert!(h.iter().all(|&x| x > 0.0));
+    // A rank-1 real matrix (the joints always turn together, eq 26) is infeasible (Lemma 1).
+    let bad =
+        StructureMatrix::from_rows(&[vec![0.01, 0.02], vec![-0.005, -0.01], vec![0.02, 0.04]])
+            .unwrap();
+    let rep = check(&bad).unwrap();
+    assert!(!rep.feasible);
+    assert_eq!(rep.rank, 1);
+    assert!(matches!(
+        rep.reason.unwrap().reason,
+        Reason::Synergetic { .. }
+    ));
+    assert!(!lp::is_feasible_algorithm2(&bad).unwrap());
+}
+
+#[test]
+fn bad_input_is_an_error() {
+    let e = parse_str(r#"{"matrix": [[1, "NaN"], [0, 1]]}"#, "x.json").unwrap_err();
+    assert!(e.to_string().contains("not finite"));
+    let e = parse_str("1 0\n1\n", "y.txt").unwrap_err();
+    assert_eq!(e.to_string(), "y.txt: row 2 has 1 entries but row 1 has 2");
 }
