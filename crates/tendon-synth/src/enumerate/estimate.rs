@@ -9,8 +9,8 @@ use serde::Serialize;
 use tendon_core::{Result, TendonError};
 
 /// Classes per second per thread when counting (release build; measured with `tendon enumerate
-/// --dof 4 --tendons 8 --count`).
-const COUNT_RATE: f64 = 2.0e7;
+/// --dof 4 --tendons 8 --count`: 1.8e9 classes in 229 s CPU).
+const COUNT_RATE: f64 = 8.0e6;
 /// Classes per second when streaming JSON lines (formatting dominates and runs on one thread).
 const STREAM_RATE: f64 = 5.0e5;
 /// Jobs estimated longer than this are refused unless forced.
