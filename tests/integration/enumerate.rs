@@ -199,3 +199,13 @@ fn feasible_counts_equal_brute_force_with_the_general_exact_test() {
 fn feasible_counts_equal_brute_force_with_the_table_test() {
     assert_brute_force(&[(3, 6)], |a| is_feasible_exact(a).unwrap());
 }
+
+#[test]
+fn feasible_counts_equal_brute_force_with_the_lp_check() {
+    use tendon_core::StructureMatrix;
+    use tendon_core::feasibility::lp::is_feasible_lemma3;
+    let cases = [(1, 2), (2, 3), (2, 4), (2, 5), (3, 4)];
+    assert_brute_force(&cases, |a| {
+        is_feasible_lemma3(&StructureMatrix::from(a)).unwrap()
+    });
+}
