@@ -263,7 +263,7 @@ impl Small {
     /// Canonicalizes; writes the tendon order into `order` and returns the flip mask.
     fn run(&mut self, m: usize, n: usize, entries: &[i8], order: &mut Vec<u16>) -> u64 {
         let base = ((m + 1) * (m + 1)) as u64;
-        let (mut w1, mut w2) = ([0u64; SMALL_M], [0u64; SMALL_M]);
+        let mut w1 = [0u64; SMALL_M];
         // Distinct prefix keys of the survivors, descending.
         let mut distinct = [0u8; SMALL_M];
         let mut blocks = 1;
@@ -276,44 +276,45 @@ impl Small {
             let mut w = 1u64;
             for r in (0..blocks).rev() {
                 w1[r] = w;
-                w2[r] = w * (m as u64 + 1);
                 w *= base;
             }
-            let column: [i8; SMALL_M] =
-                std::array::from_fn(|j| if j < m { entries[j * n + k] } else { 0 });
-            let zero_column = column.iter().all(|&e| e == 0);
+            // Per tendon: multiplier of its block weight and next digit, for each sign.
+            let mut mul = [[0u64; SMALL_M]; 2];
+            let mut dig = [[0u8; SMALL_M]; 2];
+            let mut zero_column = true;
+            for j in 0..m {
+                let e = entries[j * n + k];
+                zero_column &= e == 0;
+                for (f, flip) in [false, true].into_iter().enumerate() {
+                    let d = digit(e, flip);
+                    dig[f][j] = d as u8;
+                    mul[f][j] = [0, 1, m as u64 + 1][d as usize];
+                }
+            }
             let nxt = 1 - cur;
             let mut best = 0u64;
             let mut next = 0;
             for c in 0..len {
                 let keys = self.keys[cur][c];
-                let (mut plus, mut minus) = (0u64, 0u64);
+                let mut sigs = [0u64; 2];
                 for j in 0..m {
-                    let r = usize::from(self.rank[usize::from(keys[j])]);
-                    match column[j] {
-                        1 => {
-                            plus += w2[r];
-                            minus += w1[r];
-                        }
-                        -1 => {
-                            plus += w1[r];
-                            minus += w2[r];
-                        }
-                        _ => {}
-                    }
+                    let w = w1[usize::from(self.rank[usize::from(keys[j])])];
+                    sigs[0] += w * mul[0][j];
+                    sigs[1] += w * mul[1][j];
                 }
-                for (flip, sig) in [(false, plus), (true, minus)] {
-                    if (flip && zero_column) || (next > 0 && sig < best) {
+                for f in 0..2 {
+                    let sig = sigs[f];
+                    if (f == 1 && zero_column) || (next > 0 && sig < best) {
                         continue;
                     }
                     if next == 0 || sig > best {
                         best = sig;
                         next = 0;
                     }
-                    self.masks[nxt][next] = self.masks[cur][c] | (u32::from(flip) << k);
+                    self.masks[nxt][next] = self.masks[cur][c] | ((f as u32) << k);
                     let child = &mut self.keys[nxt][next];
                     for j in 0..m {
-                        child[j] = keys[j] * 3 + digit(column[j], flip) as u8;
+                        child[j] = keys[j] * 3 + dig[f][j];
                     }
                     next += 1;
                 }
