@@ -144,7 +144,11 @@ fn too_large_jobs_are_refused_unless_forced() {
 /// Every m-subset of `V_n` (as rows), in lexicographic order of indices.
 fn for_each_subset(n: usize, m: usize, mut f: impl FnMut(&NormalizedMatrix)) {
     let points: Vec<Vec<i8>> = (1..3usize.pow(n as u32))
-        .map(|c| (0..n).map(|i| [0i8, -1, 1][c / 3usize.pow((n - 1 - i) as u32) % 3]).collect())
+        .map(|c| {
+            (0..n)
+                .map(|i| [0i8, -1, 1][c / 3usize.pow((n - 1 - i) as u32) % 3])
+                .collect()
+        })
         .collect();
     let mut idx: Vec<usize> = (0..m).collect();
     loop {
@@ -177,7 +181,11 @@ fn assert_brute_force(cases: &[(usize, usize)], feasible: impl Fn(&NormalizedMat
     for &(n, m) in cases {
         let c = enumerate::count(&EnumerationSpec::new(n, m), &|_| {}).unwrap();
         let (subsets, classes) = brute_force(n, m, &feasible);
-        assert_eq!((c.feasible_subsets, c.feasible_classes), (subsets, classes), "n={n} m={m}");
+        assert_eq!(
+            (c.feasible_subsets, c.feasible_classes),
+            (subsets, classes),
+            "n={n} m={m}"
+        );
     }
 }
 
@@ -190,4 +198,14 @@ fn feasible_counts_equal_brute_force_with_the_general_exact_test() {
 #[test]
 fn feasible_counts_equal_brute_force_with_the_table_test() {
     assert_brute_force(&[(3, 6)], |a| is_feasible_exact(a).unwrap());
+}
+
+#[test]
+fn feasible_counts_equal_brute_force_with_the_lp_check() {
+    use tendon_core::StructureMatrix;
+    use tendon_core::feasibility::lp::is_feasible_lemma3;
+    let cases = [(1, 2), (2, 3), (2, 4), (2, 5), (3, 4)];
+    assert_brute_force(&cases, |a| {
+        is_feasible_lemma3(&StructureMatrix::from(a)).unwrap()
+    });
 }
