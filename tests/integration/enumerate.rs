@@ -144,7 +144,11 @@ fn too_large_jobs_are_refused_unless_forced() {
 /// Every m-subset of `V_n` (as rows), in lexicographic order of indices.
 fn for_each_subset(n: usize, m: usize, mut f: impl FnMut(&NormalizedMatrix)) {
     let points: Vec<Vec<i8>> = (1..3usize.pow(n as u32))
-        .map(|c| (0..n).map(|i| [0i8, -1, 1][c / 3usize.pow((n - 1 - i) as u32) % 3]).collect())
+        .map(|c| {
+            (0..n)
+                .map(|i| [0i8, -1, 1][c / 3usize.pow((n - 1 - i) as u32) % 3])
+                .collect()
+        })
         .collect();
     let mut idx: Vec<usize> = (0..m).collect();
     loop {
@@ -177,7 +181,11 @@ fn assert_brute_force(cases: &[(usize, usize)], feasible: impl Fn(&NormalizedMat
     for &(n, m) in cases {
         let c = enumerate::count(&EnumerationSpec::new(n, m), &|_| {}).unwrap();
         let (subsets, classes) = brute_force(n, m, &feasible);
-        assert_eq!((c.feasible_subsets, c.feasible_classes), (subsets, classes), "n={n} m={m}");
+        assert_eq!(
+            (c.feasible_subsets, c.feasible_classes),
+            (subsets, classes),
+            "n={n} m={m}"
+        );
     }
 }
 

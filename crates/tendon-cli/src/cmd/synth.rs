@@ -46,9 +46,9 @@ impl Progress for Bar {
         }
         *b = Some(bar(self.global, total, stage));
     }
-    fn step(&self) {
+    fn advance(&self, steps: u64) {
         if let Some(b) = self.bar.lock().expect("progress lock").as_ref() {
-            b.inc(1);
+            b.inc(steps);
         }
     }
 }

@@ -17,6 +17,7 @@ use super::config::Filters;
 use super::force::MinMaxDual;
 use serde::Serialize;
 use std::collections::BTreeMap;
+use tendon_core::feasibility::is_feasible_exact;
 use tendon_core::number::pulley_counts;
 use tendon_core::{NormalizedMatrix, Result, StructureMatrix};
 
@@ -158,12 +159,19 @@ pub fn symmetry_ratio(a: &NormalizedMatrix) -> Result<f64> {
 }
 
 /// The passive tendons of a feasible structure (0-based rows): those whose removal leaves it
-/// feasible (Ludvig 5.1).
+/// feasible (Ludvig 5.1), by the exact test `tendon_core::feasibility::is_feasible_exact`.
 pub fn passive_tendons(a: &NormalizedMatrix) -> Result<Vec<usize>> {
-    let full = StructureMatrix::from(a).to_dmatrix();
-    Ok((0..a.m())
-        .filter(|&j| MinMaxDual::new(&full.clone().remove_row(j)).is_ok())
-        .collect())
+    let mut passive = Vec::new();
+    for j in 0..a.m() {
+        let rows: Vec<Vec<i8>> = (0..a.m())
+            .filter(|&k| k != j)
+            .map(|k| a.row(k).to_vec())
+            .collect();
+        if is_feasible_exact(&NormalizedMatrix::from_rows(&rows)?)? {
+            passive.push(j);
+        }
+    }
+    Ok(passive)
 }
 
 #[cfg(test)]

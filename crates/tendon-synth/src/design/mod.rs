@@ -25,6 +25,7 @@ pub use config::DesignConfig;
 pub use figures::Design;
 pub use filters::{Admissible, FilterStage, admissible};
 
+use crate::enumerate::{Enumeration, EnumerationSpec, Mode, check_size};
 use geometry::GeometryProblem;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -35,8 +36,8 @@ use tendon_core::{NormalizedMatrix, Result, TendonError};
 pub trait Progress: Sync {
     /// A stage of `total` steps starts.
     fn start(&self, stage: &str, total: u64);
-    /// One step of the current stage is done.
-    fn step(&self);
+    /// `steps` more steps of the current stage are done.
+    fn advance(&self, steps: u64);
 }
 
 /// Progress that is not shown.
@@ -44,7 +45,7 @@ pub struct NoProgress;
 
 impl Progress for NoProgress {
     fn start(&self, _stage: &str, _total: u64) {}
-    fn step(&self) {}
+    fn advance(&self, _steps: u64) {}
 }
 
 /// The outcome of a synthesis: the configuration, the filter counts and the ranked designs.
@@ -60,20 +61,29 @@ pub struct SynthReport {
     pub designs: Vec<Design>,
 }
 
-/// Steps 1-3: the candidate structures of `cfg` (its explicit `structures.matrices`, or the
-/// enumeration of every non-isomorphic feasible structure for each m of `structures.tendons`).
-pub fn candidates(cfg: &DesignConfig) -> Result<Vec<NormalizedMatrix>> {
+/// Steps 1-3: the candidate structures of `cfg`: its explicit `structures.matrices`, or every
+/// non-isomorphic feasible structure (canonical forms, [`crate::enumerate`]) for each m of
+/// `structures.tendons`, in the enumeration's deterministic order. A job too large to enumerate
+/// is refused with its estimate ([`TendonError::TooLarge`]).
+pub fn candidates(cfg: &DesignConfig, progress: &dyn Progress) -> Result<Vec<NormalizedMatrix>> {
     if let Some(list) = &cfg.structures.matrices {
         return Ok(list.clone());
     }
-    Err(TendonError::InvalidArgument(
-        "structures: enumeration is not available yet; give structures.matrices".into(),
-    ))
+    let mut out = Vec::new();
+    for &m in &cfg.structures.tendons {
+        let spec = EnumerationSpec::new(cfg.n(), m);
+        check_size(&spec, Mode::Stream, false)?;
+        let job = Enumeration::new(spec)?;
+        progress.start(&format!("enumerate {}x{m}", cfg.n()), job.tasks() as u64);
+        job.for_each_class(|r| out.push(r.matrix), &|k| progress.advance(k));
+    }
+    Ok(out)
 }
 
 /// Runs Algorithm 4 on the configuration.
 pub fn synthesize(cfg: &DesignConfig, progress: &dyn Progress) -> Result<SynthReport> {
-    synthesize_structures(cfg, candidates(cfg)?, progress)
+    cfg.validate()?;
+    synthesize_structures(cfg, candidates(cfg, progress)?, progress)
 }
 
 /// Steps 4-5 on given candidate structures (each n = the mechanism's joints).
@@ -111,7 +121,7 @@ pub fn synthesize_structures(
             let problem = GeometryProblem::new(a, cfg, &task);
             let geometry = problem.optimize(&cfg.optimizer)?;
             let d = figures::figures(a, k, &geometry, &task, cfg);
-            progress.step();
+            progress.advance(1);
             d
         })
         .collect::<Result<Vec<_>>>()?;
