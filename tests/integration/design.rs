@@ -235,3 +235,108 @@ fn documented_example_parses_and_matches_the_defaults() {
         }
     }
 }
+
+/// Ludvig section 7: for the TUB-PC finger (n = 3, m ∈ {4, 5, 6}) Step 4 left eight 3×6, four 3×5
+/// and one 3×4 admissible structures. The enumeration gives 99, 1672 and 11772 feasible classes.
+/// Over a grid of natural settings of every Step 4 filter (pulley budgets with and without
+/// degenerate pulleys, a degenerate-pulley budget, proportionality and profiles including
+/// Ludvig's `t_i ≤ 2(n − i)` read 0-based as [6, 4, 2], symmetry ratios, passive tendons) no
+/// setting gives (1, 4, 8); the closest (L1 distance 5) is (3, 3, 6). The reason: a single 3×4
+/// never survives beside any 3×5 and 3×6. Without a degenerate-pulley budget at least four 3×4
+/// pass whenever some 3×5 and 3×6 do — the four classes with `t = 2n = 6` non-degenerate pulleys
+/// (eq 39, two at every joint), no passive tendon and `F*(τ) = F*(−τ)`, which every filter of the
+/// family treats at least as well as the best 3×5 and 3×6 structures; with one, at least two.
+/// Ludvig's admissible set must rest on criteria the paper does not state.
+#[test]
+fn tub_pc_step_4_counts_are_not_reached_by_natural_filter_settings() {
+    use std::collections::HashMap;
+    use tendon_synth::design::config::Filters;
+    use tendon_synth::design::filters::Traits;
+    // Distinct traits with their multiplicities.
+    let mut traits: HashMap<String, (Traits, [usize; 3])> = HashMap::new();
+    let mut per_m = [0usize; 3];
+    for m in 4..=6 {
+        for r in tendon_synth::enumerate::classes(3, m).unwrap() {
+            let t = Traits::of(&r.matrix, true).unwrap();
+            per_m[m - 4] += 1;
+            let e = traits
+                .entry(format!("{t:?}"))
+                .or_insert_with(|| (t.clone(), [0; 3]));
+            e.1[m - 4] += 1;
+        }
+    }
+    assert_eq!(per_m, [99, 1672, 11772]);
+    let traits: Vec<(Traits, [usize; 3])> = traits.into_values().collect();
+    let count = |f: &Filters| {
+        let mut c = [0usize; 3];
+        for (t, w) in &traits {
+            if (0..4).all(|k| f.passes(k, t)) {
+                for k in 0..3 {
+                    c[k] += w[k];
+                }
+            }
+        }
+        c
+    };
+    let target = [1usize, 4, 8];
+    let mut closest = (usize::MAX, [0; 3], Filters::default());
+    // Least 3×4 count among settings that keep some 3×5 and some 3×6, without and with a
+    // degenerate-pulley budget, and one setting that attains it.
+    let mut min_c4_with_larger: [(usize, Option<([usize; 3], Filters)>); 2] =
+        [(usize::MAX, None), (usize::MAX, None)];
+    let mut settings = 0;
+    for count_degenerate in [false, true] {
+        for max_pulleys in std::iter::once(None).chain((6..=16).map(Some)) {
+            for max_pulleys_per_joint in [None, Some(2), Some(3), Some(4)] {
+                for max_degenerate_pulleys in [None, Some(0), Some(1), Some(2)] {
+                    for proportional in [false, true] {
+                        for profile in [None, Some(vec![6, 4, 2]), Some(vec![4, 3, 2])] {
+                            for symmetry_ratio in [None, Some(1.0), Some(1.5), Some(2.0), Some(3.0)]
+                            {
+                                for exclude_passive in [false, true] {
+                                    let f = Filters {
+                                        max_pulleys,
+                                        max_pulleys_per_joint,
+                                        max_degenerate_pulleys,
+                                        count_degenerate,
+                                        proportional,
+                                        profile: profile.clone(),
+                                        symmetry_ratio,
+                                        exclude_passive,
+                                    };
+                                    let c = count(&f);
+                                    settings += 1;
+                                    let d: usize = (0..3).map(|k| c[k].abs_diff(target[k])).sum();
+                                    if d < closest.0 {
+                                        closest = (d, c, f.clone());
+                                    }
+                                    let slot = &mut min_c4_with_larger
+                                        [usize::from(max_degenerate_pulleys.is_some())];
+                                    if c[1] > 0 && c[2] > 0 && c[0] < slot.0 {
+                                        *slot = (c[0], Some((c, f.clone())));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    eprintln!(
+        "TUB-PC Step 4 over {settings} settings: closest counts (3x4, 3x5, 3x6) = {:?} at L1 distance {} with {:?}",
+        closest.1, closest.0, closest.2
+    );
+    eprintln!("least 3x4 count beside some 3x5 and 3x6: {min_c4_with_larger:?}");
+    assert!(closest.0 > 3, "a setting comes close: {closest:?}");
+    assert_eq!(min_c4_with_larger[0].0, 4);
+    assert_eq!(min_c4_with_larger[1].0, 2);
+    // The four 3×4 structures that always survive with the larger ones.
+    let minimal: Vec<&(Traits, [usize; 3])> = traits
+        .iter()
+        .filter(|(t, w)| {
+            w[0] > 0 && t.per_joint_nondegenerate == [2, 2, 2] && t.symmetry_ratio == Some(1.0)
+        })
+        .collect();
+    assert_eq!(minimal.iter().map(|(_, w)| w[0]).sum::<usize>(), 4);
+}

@@ -75,6 +75,9 @@ pub struct Filters {
     /// At most this many pulleys at any joint.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_pulleys_per_joint: Option<usize>,
+    /// At most this many degenerate pulleys (a tendon crossing a joint axis) in total.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_degenerate_pulleys: Option<usize>,
     /// Count degenerate pulleys (a tendon crossing a joint axis) in every pulley count.
     #[serde(default)]
     pub count_degenerate: bool,

@@ -3,7 +3,7 @@
 //! Applied in this order, each off unless configured, with the survivors counted after each:
 //!
 //! 1. **pulley budget** (cost constraint): total pulleys ≤ `max_pulleys`, pulleys at every joint
-//!    ≤ `max_pulleys_per_joint`;
+//!    ≤ `max_pulleys_per_joint`, degenerate pulleys ≤ `max_degenerate_pulleys`;
 //! 2. **proportionality**: pulleys per joint non-increasing toward the fingertip (`proportional`)
 //!    and at most `profile[i]` at joint i. With `count_degenerate` every tendon passing a joint is
 //!    counted there, so the count can only fall toward the fingertip and `proportional` always holds;
@@ -43,7 +43,115 @@ pub struct Admissible {
     pub stages: Vec<FilterStage>,
 }
 
-type Test<'a> = Box<dyn Fn(&NormalizedMatrix) -> Result<bool> + Sync + 'a>;
+/// What the filters look at in one structure (Ludvig 5.3 pulley counts, the symmetry figure and
+/// passive tendons); the costly figures only when asked for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Traits {
+    /// Tendons m.
+    pub tendons: usize,
+    /// Pulleys per joint, degenerate ones counted.
+    pub per_joint: Vec<usize>,
+    /// Pulleys per joint, degenerate ones not counted.
+    pub per_joint_nondegenerate: Vec<usize>,
+    /// [`symmetry_ratio`], when computed.
+    pub symmetry_ratio: Option<f64>,
+    /// Whether some tendon is passive, when computed.
+    pub has_passive: Option<bool>,
+}
+
+impl Traits {
+    /// The traits of `a`; the symmetry figure and the passive test only when `full`.
+    pub fn of(a: &NormalizedMatrix, full: bool) -> Result<Self> {
+        let c = pulley_counts(&StructureMatrix::from(a));
+        Ok(Traits {
+            tendons: a.m(),
+            per_joint: c.per_joint,
+            per_joint_nondegenerate: c.per_joint_nondegenerate,
+            symmetry_ratio: if full { Some(symmetry_ratio(a)?) } else { None },
+            has_passive: if full {
+                Some(!passive_tendons(a)?.is_empty())
+            } else {
+                None
+            },
+        })
+    }
+
+    fn counted(&self, count_degenerate: bool) -> &[usize] {
+        if count_degenerate {
+            &self.per_joint
+        } else {
+            &self.per_joint_nondegenerate
+        }
+    }
+}
+
+impl Filters {
+    /// The cost constraint: total, per-joint and degenerate pulley budgets.
+    pub fn budget_ok(&self, t: &Traits) -> bool {
+        let per = t.counted(self.count_degenerate);
+        let degenerate: usize =
+            t.per_joint.iter().sum::<usize>() - t.per_joint_nondegenerate.iter().sum::<usize>();
+        self.max_pulleys
+            .is_none_or(|b| per.iter().sum::<usize>() <= b)
+            && self
+                .max_pulleys_per_joint
+                .is_none_or(|b| per.iter().all(|&p| p <= b))
+            && self.max_degenerate_pulleys.is_none_or(|b| degenerate <= b)
+    }
+
+    /// The proportionality constraint: non-increasing toward the fingertip and/or under a profile.
+    pub fn proportional_ok(&self, t: &Traits) -> bool {
+        let per = t.counted(self.count_degenerate);
+        (!self.proportional || per.windows(2).all(|w| w[0] >= w[1]))
+            && self
+                .profile
+                .as_ref()
+                .is_none_or(|p| per.iter().zip(p).all(|(c, cap)| c <= cap))
+    }
+
+    /// The symmetry constraint (needs `t.symmetry_ratio`; passes when it is not computed).
+    pub fn symmetry_ok(&self, t: &Traits) -> bool {
+        match (self.symmetry_ratio, t.symmetry_ratio) {
+            (Some(limit), Some(r)) => r <= limit * (1.0 + 1e-9),
+            _ => true,
+        }
+    }
+
+    /// The passive-tendon exclusion (needs `t.has_passive`).
+    pub fn passive_ok(&self, t: &Traits) -> bool {
+        !(self.exclude_passive && t.has_passive == Some(true))
+    }
+
+    /// Enabled state of the four filters, in the order they are applied.
+    pub fn enabled(&self) -> [bool; 4] {
+        [
+            self.max_pulleys.is_some()
+                || self.max_pulleys_per_joint.is_some()
+                || self.max_degenerate_pulleys.is_some(),
+            self.proportional || self.profile.is_some(),
+            self.symmetry_ratio.is_some(),
+            self.exclude_passive,
+        ]
+    }
+
+    /// Whether `t` passes filter `k` (0 = budget, 1 = proportionality, 2 = symmetry, 3 = passive).
+    pub fn passes(&self, k: usize, t: &Traits) -> bool {
+        match k {
+            0 => self.budget_ok(t),
+            1 => self.proportional_ok(t),
+            2 => self.symmetry_ok(t),
+            _ => self.passive_ok(t),
+        }
+    }
+}
+
+/// Names of the four filters, in order.
+pub const FILTER_NAMES: [&str; 4] = [
+    "pulley_budget",
+    "proportionality",
+    "symmetry",
+    "passive_tendons",
+];
 
 /// Applies the filters to `structures` (feasible, pairwise non-isomorphic; any iterator).
 pub fn admissible(
@@ -52,42 +160,24 @@ pub fn admissible(
 ) -> Result<Admissible> {
     let mut current: Vec<NormalizedMatrix> = structures.into_iter().collect();
     let mut stages = vec![stage("input", true, &current)];
-    let tests: Vec<(&str, bool, Test<'_>)> = vec![
-        (
-            "pulley_budget",
-            filters.max_pulleys.is_some() || filters.max_pulleys_per_joint.is_some(),
-            Box::new(|a| Ok(within_budget(a, filters))),
-        ),
-        (
-            "proportionality",
-            filters.proportional || filters.profile.is_some(),
-            Box::new(|a| Ok(proportional(a, filters))),
-        ),
-        (
-            "symmetry",
-            filters.symmetry_ratio.is_some(),
-            Box::new(|a| {
-                Ok(symmetry_ratio(a)?
-                    <= filters.symmetry_ratio.unwrap_or(f64::INFINITY) * (1.0 + 1e-9))
-            }),
-        ),
-        (
-            "passive_tendons",
-            filters.exclude_passive,
-            Box::new(|a| Ok(passive_tendons(a)?.is_empty())),
-        ),
-    ];
-    for (name, enabled, test) in tests {
-        if enabled {
+    let enabled = filters.enabled();
+    for (k, name) in FILTER_NAMES.iter().enumerate() {
+        if enabled[k] {
             let mut kept = Vec::with_capacity(current.len());
             for a in current {
-                if test(&a)? {
+                let mut t = Traits::of(&a, false)?;
+                match k {
+                    2 => t.symmetry_ratio = Some(symmetry_ratio(&a)?),
+                    3 => t.has_passive = Some(!passive_tendons(&a)?.is_empty()),
+                    _ => {}
+                }
+                if filters.passes(k, &t) {
                     kept.push(a);
                 }
             }
             current = kept;
         }
-        stages.push(stage(name, enabled, &current));
+        stages.push(stage(name, enabled[k], &current));
     }
     Ok(Admissible {
         structures: current,
@@ -106,33 +196,6 @@ fn stage(name: &str, enabled: bool, set: &[NormalizedMatrix]) -> FilterStage {
         passed: set.len(),
         passed_by_tendons: by,
     }
-}
-
-/// Pulleys per joint (Ludvig 5.3, `tendon_core::number`), with or without the degenerate ones.
-pub fn pulleys_per_joint(a: &NormalizedMatrix, count_degenerate: bool) -> Vec<usize> {
-    let c = pulley_counts(&StructureMatrix::from(a));
-    if count_degenerate {
-        c.per_joint
-    } else {
-        c.per_joint_nondegenerate
-    }
-}
-
-/// The cost constraint (total and per-joint pulley budget).
-pub fn within_budget(a: &NormalizedMatrix, f: &Filters) -> bool {
-    let per = pulleys_per_joint(a, f.count_degenerate);
-    f.max_pulleys.is_none_or(|t| per.iter().sum::<usize>() <= t)
-        && f.max_pulleys_per_joint
-            .is_none_or(|t| per.iter().all(|&p| p <= t))
-}
-
-/// The proportionality constraint (non-increasing toward the fingertip, and/or under a profile).
-pub fn proportional(a: &NormalizedMatrix, f: &Filters) -> bool {
-    let per = pulleys_per_joint(a, f.count_degenerate);
-    (!f.proportional || per.windows(2).all(|w| w[0] >= w[1]))
-        && f.profile
-            .as_ref()
-            .is_none_or(|p| per.iter().zip(p).all(|(c, cap)| c <= cap))
 }
 
 /// The symmetry figure: the largest `F*(τ)/F*(−τ)` over sign vectors τ, with unit radii.
