@@ -282,8 +282,8 @@ fn tub_pc_step_4_counts_are_not_reached_by_natural_filter_settings() {
     let mut closest = (usize::MAX, [0; 3], Filters::default());
     // Least 3×4 count among settings that keep some 3×5 and some 3×6, without and with a
     // degenerate-pulley budget, and one setting that attains it.
-    let mut min_c4_with_larger: [(usize, Option<([usize; 3], Filters)>); 2] =
-        [(usize::MAX, None), (usize::MAX, None)];
+    type Best = (usize, Option<([usize; 3], Filters)>);
+    let mut min_c4_with_larger: [Best; 2] = [(usize::MAX, None), (usize::MAX, None)];
     let mut settings = 0;
     for count_degenerate in [false, true] {
         for max_pulleys in std::iter::once(None).chain((6..=16).map(Some)) {

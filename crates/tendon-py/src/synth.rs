@@ -39,7 +39,7 @@ fn run_report(
     cfg_obj: Option<&Bound<'_, PyAny>>,
     out: Option<PathBuf>,
     top: Option<usize>,
-) -> PyResult<(SynthReport, usize)> {
+) -> PyResult<SynthReport> {
     let cfg = config(cfg_obj)?;
     let top = top.unwrap_or(cfg.rank.top);
     let mut r = run(&cfg, &NoProgress).map_err(py_err)?;
@@ -49,7 +49,7 @@ fn run_report(
         }
         None => report::name_schematics(&mut r, top),
     }
-    Ok((r, top))
+    Ok(r)
 }
 
 /// One design as a dict, its matrices as numpy arrays.
@@ -95,7 +95,7 @@ fn synthesize<'py>(
     top: Option<usize>,
     out: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let (r, _) = run_report(config, out, None)?;
+    let r = run_report(config, out, top)?;
     let take = top.unwrap_or(r.designs.len());
     let items = r
         .designs
@@ -116,7 +116,7 @@ fn synthesize_report<'py>(
     top: Option<usize>,
     out: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (r, _) = run_report(config, out, top)?;
+    let r = run_report(config, out, top)?;
     let text = report::json(&r).map_err(py_err)?;
     let obj = py.import("json")?.call_method1("loads", (text,))?;
     let designs = r

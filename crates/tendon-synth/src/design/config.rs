@@ -376,8 +376,6 @@ impl DesignConfig {
 
     /// Checks every semantic constraint; the message starts with the key at fault.
     pub fn validate(&self) -> Result<()> {
-        let bad =
-            |key: &str, msg: String| Err(TendonError::InvalidArgument(format!("{key}: {msg}")));
         let mech = &self.mechanism;
         let n = self.n();
         if n == 0 {
@@ -440,13 +438,11 @@ impl DesignConfig {
                 format!("{}^{n} configurations is too many", mech.samples_per_joint),
             );
         }
-        if let Some(cap) = &mech.max_radius {
-            if cap.len() != n {
-                return bad(
-                    "mechanism.max_radius",
-                    format!("{} radii for {n} joints", cap.len()),
-                );
-            }
+        if let Some(cap) = mech.max_radius.as_ref().filter(|c| c.len() != n) {
+            return bad(
+                "mechanism.max_radius",
+                format!("{} radii for {n} joints", cap.len()),
+            );
         }
         let p = &self.pulleys;
         if p.radii.is_empty() {
@@ -509,18 +505,14 @@ impl DesignConfig {
             }
         }
         let f = &self.filters;
-        if let Some(profile) = &f.profile {
-            if profile.len() != n {
-                return bad(
-                    "filters.profile",
-                    format!("{} entries for {n} joints", profile.len()),
-                );
-            }
+        if let Some(profile) = f.profile.as_ref().filter(|p| p.len() != n) {
+            return bad(
+                "filters.profile",
+                format!("{} entries for {n} joints", profile.len()),
+            );
         }
-        if let Some(r) = f.symmetry_ratio {
-            if !(r >= 1.0) {
-                return bad("filters.symmetry_ratio", format!("{r} is below 1"));
-            }
+        if let Some(r) = f.symmetry_ratio.filter(|r| r.is_nan() || *r < 1.0) {
+            return bad("filters.symmetry_ratio", format!("{r} is below 1"));
         }
         if self.optimizer.directions < 3 {
             return bad("optimizer.directions", "must be at least 3".into());
@@ -542,8 +534,6 @@ impl DesignConfig {
     }
 
     fn validate_task(&self, n: usize) -> Result<()> {
-        let bad =
-            |key: &str, msg: String| Err(TendonError::InvalidArgument(format!("{key}: {msg}")));
         let t = &self.task;
         match t.kind {
             TaskKind::FingertipForce => match t.force {
@@ -588,6 +578,11 @@ impl DesignConfig {
             }
         }
     }
+}
+
+/// A semantic error naming the key at fault.
+fn bad(key: &str, msg: String) -> Result<()> {
+    Err(TendonError::InvalidArgument(format!("{key}: {msg}")))
 }
 
 /// A TOML error as one line naming the source, line and dotted key.

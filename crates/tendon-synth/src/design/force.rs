@@ -49,26 +49,24 @@ impl MinMaxDual {
             ));
         }
         let mut points = Vec::new();
-        let mut subset: Vec<usize> = (0..n - 1).collect();
         let mut d = vec![0.0; n];
-        loop {
-            if null_direction(a, &subset, &mut d, scale) {
-                for sign in [1.0, -1.0] {
-                    let g: f64 = (0..m).map(|j| (sign * dot_row(a, j, &d)).max(0.0)).sum();
-                    let dn = d.iter().map(|x| x * x).sum::<f64>().sqrt();
-                    if g <= 1e-12 * scale * dn {
-                        return Err(TendonError::Infeasible(format!(
-                            "no tendon pulls against joint-torque direction {:?}",
-                            d.iter().map(|x| sign * x / dn).collect::<Vec<_>>()
-                        )));
-                    }
-                    points.extend(d.iter().map(|x| sign * x / g));
+        each_subset(&mut Vec::with_capacity(n), 0, m, n - 1, &mut |subset| {
+            if !null_direction(a, subset, &mut d, scale) {
+                return Ok(());
+            }
+            let dn = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+            for sign in [1.0, -1.0] {
+                let g: f64 = (0..m).map(|j| (sign * dot_row(a, j, &d)).max(0.0)).sum();
+                if g <= 1e-12 * scale * dn {
+                    return Err(TendonError::Infeasible(format!(
+                        "no tendon pulls against joint-torque direction {:?}",
+                        d.iter().map(|x| sign * x / dn).collect::<Vec<_>>()
+                    )));
                 }
+                points.extend(d.iter().map(|x| sign * x / g));
             }
-            if !next_subset(&mut subset, m) {
-                break;
-            }
-        }
+            Ok(())
+        })?;
         if points.is_empty() {
             return Err(TendonError::Infeasible(format!(
                 "rank of the structure is below {n} (synergetic joints)"
@@ -127,19 +125,23 @@ fn dot_row(a: &DMatrix<f64>, j: usize, d: &[f64]) -> f64 {
     (0..a.ncols()).map(|i| a[(j, i)] * d[i]).sum()
 }
 
-/// Next (n−1)-subset of `0..m` in lexicographic order; false after the last.
-fn next_subset(s: &mut [usize], m: usize) -> bool {
-    let k = s.len();
-    for p in (0..k).rev() {
-        if s[p] < m - k + p {
-            s[p] += 1;
-            for q in p + 1..k {
-                s[q] = s[q - 1] + 1;
-            }
-            return true;
-        }
+/// Calls `f` on every k-subset of `0..m` (ascending, lexicographic order), growing `prefix`.
+fn each_subset(
+    prefix: &mut Vec<usize>,
+    start: usize,
+    m: usize,
+    k: usize,
+    f: &mut dyn FnMut(&[usize]) -> Result<()>,
+) -> Result<()> {
+    if prefix.len() == k {
+        return f(prefix);
     }
-    false
+    for next in start..m {
+        prefix.push(next);
+        each_subset(prefix, next + 1, m, k, f)?;
+        prefix.pop();
+    }
+    Ok(())
 }
 
 /// The null direction of the rows `subset` (n−1 of them) of `a` by the generalized cross product

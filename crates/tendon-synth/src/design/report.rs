@@ -4,6 +4,7 @@
 //! the top designs.
 
 use super::SynthReport;
+use super::config::ForceMethod;
 use super::svg::schematic;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -107,10 +108,13 @@ fn task_text(report: &SynthReport) -> String {
     let t = &report.config.task;
     match (t.force, &t.torque_min, &t.torque_max) {
         (Some(f), _, _) => format!(
-            "fingertip force {f} N in every direction over {}^{} configurations ({:?})",
+            "fingertip force {f} N in every direction over {}^{} configurations ({})",
             report.config.mechanism.samples_per_joint,
             report.config.n(),
-            t.method
+            match t.method {
+                ForceMethod::Ball => "exact over the force ball",
+                ForceMethod::Box => "bounding torque box, conservative",
+            }
         ),
         (None, Some(lo), Some(hi)) => format!("joint torques in the box {lo:?} to {hi:?} N·m"),
         _ => "?".into(),

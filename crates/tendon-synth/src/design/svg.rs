@@ -106,9 +106,9 @@ pub fn schematic(design: &Design, r_max: f64) -> String {
         };
         // Horizontal across each pulley (Lee & Tsai), straight transitions between joints.
         let mut pts = vec![(LEFT - 40.0, contact(0))];
-        for i in 0..=reach {
-            pts.push((joint_x(i) - half_width[i], contact(i)));
-            pts.push((joint_x(i) + half_width[i], contact(i)));
+        for (i, w) in half_width.iter().enumerate().take(reach + 1) {
+            pts.push((joint_x(i) - w, contact(i)));
+            pts.push((joint_x(i) + w, contact(i)));
         }
         let end = (joint_x(reach) + LINK * 0.45, contact(reach));
         pts.push(end);
@@ -129,16 +129,16 @@ pub fn schematic(design: &Design, r_max: f64) -> String {
             pts[0].1 + 4.0,
             j + 1
         );
-        for i in 0..=reach {
+        for (i, &sign) in row.iter().enumerate().take(reach + 1) {
             let (x, y) = (joint_x(i), contact(i));
-            if row[i] == 0 {
+            if sign == 0 {
                 let _ = writeln!(
                     s,
                     r#"<circle cx="{x:.1}" cy="{y:.1}" r="2.5" fill="{color}"/>"#
                 );
                 continue;
             }
-            let dy = if row[i] > 0 { -5.0 } else { 12.0 };
+            let dy = if sign > 0 { -5.0 } else { 12.0 };
             let dx = 10.0 + 14.0 * (j % 3) as f64;
             let _ = writeln!(
                 s,
@@ -157,7 +157,7 @@ pub fn schematic(design: &Design, r_max: f64) -> String {
     for j in 0..m {
         let row: Vec<String> = design.structure[j]
             .iter()
-            .map(|e| format!("{e:+}"))
+            .map(|&e| if e == 0 { "0".into() } else { format!("{e:+}") })
             .collect();
         let radii: Vec<String> = design.radii[j].iter().map(|&r| mm(r)).collect();
         let _ = writeln!(
