@@ -1,5 +1,5 @@
 //! Criterion bench `tension`: the TensionOptimizer on instances the size of the three-finger hand
-//! of Gabiccini et al. section VI (12 connections, 24 tendons, e = 20, s + r = 84), warm-started
+//! of Gabiccini et al. section VI (12 connections, 24 tendons, e = 20, s + r = 75), warm-started
 //! along a slowly varying sequence of particular solutions (a 1 kHz control loop), cold, and the
 //! clarabel max-margin SOCP on the same instances as the baseline.
 

@@ -325,3 +325,58 @@ impl Model {
 fn theta_block(theta: &[f64], i: usize) -> [f64; 6] {
     std::array::from_fn(|k| theta[6 * i + k])
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Connection, ConnectionKind};
+
+    #[test]
+    fn layout_maps_connection_components() {
+        let kinds = [
+            ConnectionKind::Hinge,
+            ConnectionKind::LineContact,
+            ConnectionKind::SoftFinger,
+            ConnectionKind::FrictionlessPoint,
+        ];
+        let model = Model {
+            bodies: vec![Body::new("a", Isometry3::identity())],
+            tendons: vec![],
+            connections: kinds
+                .iter()
+                .map(|&k| Connection::new(k, 1, 0, Isometry3::identity()))
+                .collect(),
+            motors: None,
+        };
+        let layout = model.layout(0.1, 0);
+        let idx: Vec<_> = layout.contacts.iter().map(|c| c.index.clone()).collect();
+        // Hinge: 0..5 (no limits); line contact 5..10, torsion m_z at 9; soft finger 10..14;
+        // frictionless point: its normal at 14.
+        assert_eq!(idx, vec![vec![5, 6, 7, 9], vec![10, 11, 12, 13], vec![14]]);
+        assert_eq!(layout.dim, 15);
+        layout.validate().unwrap();
+    }
+
+    #[test]
+    fn bad_models_are_named() {
+        let mut model = Model {
+            bodies: vec![Body::new("a", Isometry3::identity())],
+            tendons: vec![],
+            connections: vec![Connection::new(
+                ConnectionKind::SoftFinger,
+                1,
+                2,
+                Isometry3::identity(),
+            )],
+            motors: None,
+        };
+        let err = model.analyze(&[0.0; 6]).unwrap_err().to_string();
+        assert!(
+            err.contains("connection 1") && err.contains("other body 2"),
+            "{err}"
+        );
+        model.connections[0].other = 0;
+        let err = model.analyze(&[0.0; 5]).unwrap_err().to_string();
+        assert!(err.contains("configuration"), "{err}");
+    }
+}

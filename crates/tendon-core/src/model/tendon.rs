@@ -155,3 +155,70 @@ pub fn selection_matrix(tendons: &[Tendon], motors: usize) -> DMatrix<f64> {
     }
     g
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tendon(route: Vec<(usize, [f64; 3])>) -> Tendon {
+        Tendon {
+            name: String::new(),
+            route: route
+                .into_iter()
+                .map(|(body, point)| RoutePoint { body, point })
+                .collect(),
+            stiffness: 1.0,
+            preload: 0.0,
+            motor: Some(0),
+            t_min: 0.0,
+            t_max: None,
+        }
+    }
+
+    #[test]
+    fn end_point_follows_eq_37() {
+        // Fixed on body 1 at p_i, pulled towards the motor outlet p_k on the environment.
+        let t = tendon(vec![(1, [0.1, 0.2, 0.0]), (0, [-0.3, 0.5, 0.1])]);
+        let pi = Vector3::new(0.1, 0.2, 0.0);
+        let pk = Vector3::new(-0.3, 0.5, 0.1);
+        let w = t.wrench_on(1, &[pi, pk]);
+        let l = (pk - pi).norm();
+        let f = (pk - pi) / l;
+        let m = pi.cross(&pk) / l;
+        let expected = Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
+        assert!((w - expected).norm() < 1e-14);
+        assert_eq!(t.wrench_on(2, &[pi, pk]), Vector6::zeros());
+    }
+
+    #[test]
+    fn sheath_sums_unit_vectors_and_a_straight_pass_is_free() {
+        let h = Vector3::new(-1.0, 0.0, 0.0);
+        let i = Vector3::new(0.0, 0.0, 0.0);
+        let k = Vector3::new(0.0, 2.0, 0.0);
+        let t = tendon(vec![(0, [0.0; 3]), (1, [0.0; 3]), (2, [0.0; 3])]);
+        let w = t.wrench_on(1, &[h, i, k]);
+        // u_h + u_k = (−1, 1, 0): magnitude √2 for a right-angle wrap; same direction as (38).
+        assert!((w - Vector6::new(-1.0, 1.0, 0.0, 0.0, 0.0, 0.0)).norm() < 1e-14);
+        let straight = [h, i, Vector3::new(3.0, 0.0, 0.0)];
+        assert!(t.wrench_on(1, &straight).norm() < 1e-14);
+    }
+
+    #[test]
+    fn body_frame_block_is_the_transformed_palm_wrench() {
+        let t = tendon(vec![(1, [0.0, 0.1, 0.0]), (0, [0.0, 0.1, -0.5])]);
+        let pose = Isometry3::new(Vector3::new(0.2, 0.0, 0.3), Vector3::new(0.0, 0.4, 0.0));
+        let tm = tendon_matrix(&[t.clone()], &[pose]);
+        let pts = route_in_palm(&t, &[pose]);
+        let wp = t.wrench_on(1, &pts);
+        // The force in {B} is Rᵀ f^P; the moment about the body origin is Rᵀ((p_i − o) × f).
+        let r = pose.rotation.to_rotation_matrix();
+        let f = Vector3::new(wp[0], wp[1], wp[2]);
+        let arm = pts[0] - pose.translation.vector;
+        let fb = r.inverse() * f;
+        let mb = r.inverse() * arm.cross(&f);
+        for k in 0..3 {
+            assert!((tm[(k, 0)] - fb[k]).abs() < 1e-12);
+            assert!((tm[(3 + k, 0)] - mb[k]).abs() < 1e-12);
+        }
+    }
+}
