@@ -349,7 +349,8 @@ impl TensionOptimizer {
         for v in &mut self.grad {
             *v = -*v;
         }
-        self.factor_and_step();
+        self.factor();
+        self.back_solve();
         for a in 0..e {
             self.solution.y[a] = self.step[a];
         }
@@ -366,17 +367,16 @@ impl TensionOptimizer {
         }
         let mut converged = false;
         let mut iterations = 0;
-        let mut cost = self.assemble();
+        let mut cost = self.assemble(true);
         while iterations < self.settings.max_iterations {
             if e == 0 {
                 converged = true;
                 break;
             }
-            self.factor_and_step();
+            self.factor();
+            self.back_solve();
             let decrement = -dot(&self.grad, &self.step);
-            if !(decrement.is_finite())
-                || 0.5 * decrement <= self.settings.tolerance * cost.max(1e-300)
-            {
+            if !(decrement.is_finite()) || self.small(decrement, cost) {
                 converged = true;
                 break;
             }
@@ -395,9 +395,25 @@ impl TensionOptimizer {
             }
             self.solution.fbar.copy_from_slice(&self.trial);
             iterations += 1;
-            cost = self.assemble();
+            // Cheap test first: the decrement at the new point with the previous Hessian factor
+            // (gradient only, no new Hessian); near the minimizer both Hessians agree.
+            cost = self.assemble(false);
+            self.back_solve();
+            let estimate = -dot(&self.grad, &self.step);
+            if estimate.is_finite() && self.small(estimate, cost) {
+                converged = true;
+                break;
+            }
+            if iterations < self.settings.max_iterations {
+                cost = self.assemble(true);
+            }
         }
         self.finish(cost, iterations, converged);
+    }
+
+    /// The stopping test λ²/2 ≤ tolerance · V.
+    fn small(&self, decrement: f64, cost: f64) -> bool {
+        0.5 * decrement <= self.settings.tolerance * cost.max(1e-300)
     }
 
     /// Step length along `dir` (= EΔy): a safeguarded 1-D Newton iteration on the convex
@@ -490,15 +506,18 @@ impl TensionOptimizer {
         (v, d1, d2)
     }
 
-    /// Cost (30), gradient Eᵀ∇V and Hessian Eᵀ∇²V E (lower triangle) at `solution.fbar`.
-    fn assemble(&mut self) -> f64 {
+    /// Cost (30), gradient Eᵀ∇V and, with `hessian`, the Hessian Eᵀ∇²V E (lower triangle) at
+    /// `solution.fbar`.
+    fn assemble(&mut self, hessian: bool) -> f64 {
         let e = self.layout.free;
         let eps = self.eps;
         let et = self.et.as_slice();
         let fbar = &self.solution.fbar;
         self.grad.fill(0.0);
         let h = self.hess.as_mut_slice();
-        h.fill(0.0);
+        if hessian {
+            h.fill(0.0);
+        }
         let tmp = self.tmp.as_mut_slice();
         let mut total = 0.0;
         let mut g = [0.0; MAX_LOCAL];
@@ -507,6 +526,16 @@ impl TensionOptimizer {
             let u = c.local(fbar);
             total += c.cost(&u, eps, &self.barrier, Some((&mut g, &mut hl)));
             let nc = c.nc;
+            if !hessian {
+                for a in 0..nc {
+                    axpy(
+                        g[a],
+                        &et[c.rows[a] * e..(c.rows[a] + 1) * e],
+                        &mut self.grad,
+                    );
+                }
+                continue;
+            }
             // tmp[:, b] = Σ_a H_loc[a][b] E[row_a, :]ᵀ
             for b in 0..nc {
                 let col = &mut tmp[b * e..(b + 1) * e];
@@ -540,6 +569,9 @@ impl TensionOptimizer {
             total += v;
             let row = &et[t.row * e..(t.row + 1) * e];
             axpy(d1, row, &mut self.grad);
+            if !hessian {
+                continue;
+            }
             for j in 0..e {
                 let s = d2 * row[j];
                 if s == 0.0 {
@@ -554,9 +586,9 @@ impl TensionOptimizer {
         total
     }
 
-    /// Solves (H + λI) Δy = −g by Cholesky on the lower triangle of `hess`, raising λ until the
-    /// factorization succeeds. Writes Δy to `step`.
-    fn factor_and_step(&mut self) {
+    /// Cholesky factor of H + λI into `chol` (lower triangle of `hess`), raising the Levenberg
+    /// shift λ until the factorization succeeds.
+    fn factor(&mut self) {
         let e = self.layout.free;
         let h = self.hess.as_slice();
         let mut maxdiag: f64 = 0.0;
@@ -575,6 +607,11 @@ impl TensionOptimizer {
                 shift * 100.0
             };
         }
+    }
+
+    /// Δy = −(L Lᵀ)⁻¹ g with the factor in `chol`, into `step`.
+    fn back_solve(&mut self) {
+        let e = self.layout.free;
         let l = self.chol.as_slice();
         for i in 0..e {
             self.step[i] = -self.grad[i];

@@ -30,7 +30,7 @@ fn grad_hess_at(opt: &mut TensionOptimizer, y: &[f64]) -> (f64, Vec<f64>, DMatri
         opt.solution.fbar[i] =
             opt.particular[i] + (0..e).map(|j| opt.et[(j, i)] * y[j]).sum::<f64>();
     }
-    let v = opt.assemble();
+    let v = opt.assemble(true);
     let mut h = opt.hess.clone();
     for i in 0..e {
         for j in i + 1..e {
