@@ -2,23 +2,95 @@
 //! of Gabiccini et al. section VI (12 connections, 24 tendons, e = 20, s + r = 75), warm-started
 //! along a slowly varying sequence of particular solutions (a 1 kHz control loop), cold, and the
 //! clarabel max-margin SOCP on the same instances as the baseline.
+//!
+//! Two groups measure the same functions: `tension` in wall-clock time (criterion's default) and
+//! `tension_cpu` in the CPU time of the benchmarking thread (`/proc/thread-self/schedstat`, read
+//! once per sample of many iterations), which is what a solve costs when the machine is shared.
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::measurement::{Measurement, ValueFormatter};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use nalgebra::DMatrix;
 use std::hint::black_box;
 use tendon_core::tension::synthetic::{Shape, instance};
-use tendon_core::tension::{Settings, Status, TensionOptimizer, max_margin};
+use tendon_core::tension::{ProblemLayout, Settings, Status, TensionOptimizer, max_margin};
 
 const INSTANCES: u64 = 8;
 const STEPS: usize = 200;
 
-fn bench(c: &mut Criterion) {
+/// CPU time of the calling thread, in nanoseconds (Linux).
+struct ThreadCpu;
+
+fn thread_cpu_ns() -> u64 {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap_or_default();
+    text.split_whitespace()
+        .next()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0)
+}
+
+impl Measurement for ThreadCpu {
+    type Intermediate = u64;
+    type Value = u64;
+    fn start(&self) -> u64 {
+        thread_cpu_ns()
+    }
+    fn end(&self, start: u64) -> u64 {
+        thread_cpu_ns().saturating_sub(start)
+    }
+    fn add(&self, a: &u64, b: &u64) -> u64 {
+        a + b
+    }
+    fn zero(&self) -> u64 {
+        0
+    }
+    fn to_f64(&self, v: &u64) -> f64 {
+        *v as f64
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        &CpuFormatter
+    }
+}
+
+struct CpuFormatter;
+
+impl ValueFormatter for CpuFormatter {
+    fn scale_values(&self, typical: f64, values: &mut [f64]) -> &'static str {
+        let (factor, unit) = if typical < 1e3 {
+            (1.0, "ns cpu")
+        } else if typical < 1e6 {
+            (1e-3, "µs cpu")
+        } else {
+            (1e-6, "ms cpu")
+        };
+        values.iter_mut().for_each(|v| *v *= factor);
+        unit
+    }
+    fn scale_throughputs(&self, _: f64, _: &Throughput, values: &mut [f64]) -> &'static str {
+        values.iter_mut().for_each(|v| *v = 0.0);
+        "n/a"
+    }
+    fn scale_for_machines(&self, _: &mut [f64]) -> &'static str {
+        "ns"
+    }
+}
+
+fn wall(c: &mut Criterion) {
+    bench(c, "tension");
+    report_iterations();
+}
+
+fn cpu(c: &mut Criterion<ThreadCpu>) {
+    bench(c, "tension_cpu");
+}
+
+type Instance = (ProblemLayout, Vec<f64>, DMatrix<f64>);
+
+/// The instances and, per instance, a smooth trajectory of particular solutions (amplitude 0.2 N,
+/// period STEPS control steps): consecutive steps differ by about 6 mN, as at 1 kHz.
+fn setup() -> (Vec<Instance>, Vec<Vec<Vec<f64>>>) {
     let shape = Shape::hand();
     let family: Vec<_> = (0..INSTANCES).map(|seed| instance(&shape, seed)).collect();
-    let mut group = c.benchmark_group("tension");
-
-    // Warm: each call solves the next step of a smooth trajectory of f̄_p (amplitude 0.2 N,
-    // period STEPS), starting from the previous step's y.
-    let trajectories: Vec<Vec<Vec<f64>>> = family
+    let trajectories = family
         .iter()
         .map(|(_, p, basis)| {
             let dir: Vec<f64> = (0..p.len())
@@ -32,6 +104,13 @@ fn bench(c: &mut Criterion) {
                 .collect()
         })
         .collect();
+    (family, trajectories)
+}
+
+fn bench<M: Measurement + 'static>(c: &mut Criterion<M>, name: &str) {
+    let (family, trajectories) = setup();
+    let mut group = c.benchmark_group(name);
+    // Warm: each call solves the next step of its instance's trajectory from the previous y.
     group.bench_function("warm_hand", |b| {
         let mut opts: Vec<_> = family
             .iter()
@@ -77,8 +156,11 @@ fn bench(c: &mut Criterion) {
         })
     });
     group.finish();
+}
 
-    // Iteration counts (printed once, for the report).
+/// Newton iteration counts of the benched solves (printed once, for the report).
+fn report_iterations() {
+    let (family, trajectories) = setup();
     let mut warm_iters = Vec::new();
     let mut cold_iters = Vec::new();
     for (i, (layout, p, basis)) in family.iter().enumerate() {
@@ -98,5 +180,10 @@ fn bench(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, bench);
-criterion_main!(benches);
+criterion_group!(wall_group, wall);
+criterion_group! {
+    name = cpu_group;
+    config = Criterion::default().with_measurement(ThreadCpu);
+    targets = cpu
+}
+criterion_main!(wall_group, cpu_group);

@@ -89,6 +89,13 @@ def test_model_analysis_and_problem_files():
     assert report["residual"] < 1e-9
     assert -report["max_sigma"] <= report["margin"] + 1e-9
     np.testing.assert_allclose(gbar @ report["solution"], wrench, atol=1e-9)
+    # A batch of fingertip loads through the right inverse.
+    layout = {k: dist[k] for k in ("contacts", "tendons", "gamma")}
+    opt = tendon.TensionOptimizer(13, 1, 0.05, **layout)
+    wrenches = np.array([wrench * s for s in (0.5, 1.0, 1.5, 2.0)])
+    out = opt.solve_wrenches(wrenches, dist["right_inverse"], basis)
+    assert out["status"] == ["converged"] * 4
+    np.testing.assert_allclose(out["solution"] @ gbar.T, wrenches, atol=1e-9)
 
 
 def test_bad_input_raises_value_error():

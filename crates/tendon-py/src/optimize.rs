@@ -146,6 +146,72 @@ impl PyTensionOptimizer {
         warm_start: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let ps = matrix_rows(particulars)?;
+        self.batch(py, ps, basis, warm_start)
+    }
+
+    /// Solves a batch of wrenches: ``wrenches`` is (k, 6n), each mapped to its particular
+    /// solution by ``right_inverse`` (Ḡ_K̄^R of (21), (s + r, 6n), e.g. from ``analyze_model``);
+    /// otherwise as ``solve_batch``.
+    #[pyo3(signature = (wrenches, right_inverse, basis, warm_start=true))]
+    fn solve_wrenches<'py>(
+        &mut self,
+        py: Python<'py>,
+        wrenches: &Bound<'py, PyAny>,
+        right_inverse: &Bound<'py, PyAny>,
+        basis: &Bound<'py, PyAny>,
+        warm_start: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let ws = matrix_rows(wrenches)?;
+        let r = basis_matrix(right_inverse)?;
+        let mut ps = Vec::with_capacity(ws.len());
+        for (k, w) in ws.iter().enumerate() {
+            if w.len() != r.ncols() {
+                return Err(PyValueError::new_err(format!(
+                    "wrench {} has {} entries but right_inverse has {} columns",
+                    k + 1,
+                    w.len(),
+                    r.ncols()
+                )));
+            }
+            ps.push(
+                (0..r.nrows())
+                    .map(|i| (0..r.ncols()).map(|j| r[(i, j)] * w[j]).sum())
+                    .collect(),
+            );
+        }
+        self.batch(py, ps, basis, warm_start)
+    }
+
+    /// Forgets the previous solution (the next warm start is cold).
+    fn reset(&mut self) {
+        self.inner.reset();
+    }
+
+    /// Every constraint as (kind, item) in the order of ``sigma``.
+    #[getter]
+    fn constraints(&self) -> Vec<(String, usize)> {
+        self.inner
+            .constraints()
+            .iter()
+            .map(|c| (c.kind.name().to_string(), c.item))
+            .collect()
+    }
+
+    /// (dim, free) = (s + r, e).
+    #[getter]
+    fn shape(&self) -> (usize, usize) {
+        (self.inner.layout().dim, self.inner.layout().free)
+    }
+}
+
+impl PyTensionOptimizer {
+    fn batch<'py>(
+        &mut self,
+        py: Python<'py>,
+        ps: Vec<Vec<f64>>,
+        basis: &Bound<'py, PyAny>,
+        warm_start: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let (n, e) = (self.inner.layout().dim, self.inner.layout().free);
         let bases: Vec<DMatrix<f64>> = match basis.extract::<PyReadonlyArrayDyn<'py, f64>>() {
             Ok(arr) if arr.shape().len() == 3 => {
@@ -209,27 +275,6 @@ impl PyTensionOptimizer {
         )?;
         d.set_item("max_sigma", to_array1(py, &maxs))?;
         Ok(d)
-    }
-
-    /// Forgets the previous solution (the next warm start is cold).
-    fn reset(&mut self) {
-        self.inner.reset();
-    }
-
-    /// Every constraint as (kind, item) in the order of ``sigma``.
-    #[getter]
-    fn constraints(&self) -> Vec<(String, usize)> {
-        self.inner
-            .constraints()
-            .iter()
-            .map(|c| (c.kind.name().to_string(), c.item))
-            .collect()
-    }
-
-    /// (dim, free) = (s + r, e).
-    #[getter]
-    fn shape(&self) -> (usize, usize) {
-        (self.inner.layout().dim, self.inner.layout().free)
     }
 }
 

@@ -128,6 +128,32 @@ pub struct TensionSolution {
 
 /// The dynamic tension optimizer of section IV: built once for a layout, solved at every
 /// control step with a new particular solution f̄_p and a new basis E of equal dimensions.
+///
+/// In a control loop, call [`TensionOptimizer::solve`] (or [`TensionOptimizer::solve_wrench`])
+/// with `warm_start = true`; when E is recomputed by an SVD (as [`crate::model::Model::analyze`]
+/// does), its columns may flip or rotate between steps, so choose
+/// [`WarmStartMode::Forces`], which restarts from the previous forces rather than the previous y.
+/// A small [`Settings::max_iterations`] bounds the time per step; the status then says whether the
+/// cap was hit.
+///
+/// ```
+/// use nalgebra::DMatrix;
+/// use tendon_core::tension::{ContactSpec, ProblemLayout, Settings, Status, TendonSpec, TensionOptimizer};
+///
+/// // f̄ = [f_z, t]: a normal force balanced by a tendon, f_z = 1 + y, t = 2 + y.
+/// let contact = ContactSpec { index: vec![0], mu: 0.0, f_min: 0.5, f_max: Some(5.0), torsion: None, weights: None };
+/// let tendon = TendonSpec { index: 1, t_min: 0.1, t_max: Some(10.0), weights: None };
+/// let layout = ProblemLayout::new(2, 1, 0.05, vec![contact], vec![tendon]);
+/// let mut opt = TensionOptimizer::new(&layout, Settings::default())?;
+/// let basis = DMatrix::from_row_slice(2, 1, &[1.0, 1.0]);
+/// let sol = opt.solve(&[1.0, 2.0], basis.as_view(), false)?;
+/// assert_eq!(sol.status, Status::Converged);
+/// assert!(sol.max_sigma < 0.0 && sol.fbar[0] > 0.5 && sol.fbar[0] < 5.0);
+/// // Next control step: a slightly different particular solution, warm-started.
+/// let sol = opt.solve(&[1.01, 2.0], basis.as_view(), true)?;
+/// assert!(sol.iterations <= 3);
+/// # Ok::<(), tendon_core::TendonError>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct TensionOptimizer {
     layout: ProblemLayout,

@@ -35,6 +35,15 @@ class TensionOptimizer:
     ) -> Dict[str, Any]:
         """Stacked results for (k, s + r) particular solutions; basis (s + r, e) or (k, s + r, e)."""
         ...
+    def solve_wrenches(
+        self,
+        wrenches: ArrayLike,
+        right_inverse: ArrayLike,
+        basis: npt.NDArray[Any],
+        warm_start: bool = True,
+    ) -> Dict[str, Any]:
+        """Like solve_batch for (k, 6n) wrenches mapped by the right inverse (21)."""
+        ...
     def reset(self) -> None: ...
     @property
     def constraints(self) -> List[Tuple[str, int]]: ...
