@@ -4,8 +4,8 @@
 //! clarabel max-margin SOCP on the same instances as the baseline.
 //!
 //! Two groups measure the same functions: `tension` in wall-clock time (criterion's default) and
-//! `tension_cpu` in the CPU time of the benchmarking thread (`/proc/thread-self/schedstat`, read
-//! once per sample of many iterations), which is what a solve costs when the machine is shared.
+//! `tension_cpu` in the CPU time of the benchmarking thread (`clock_gettime(CLOCK_THREAD_CPUTIME_ID)`),
+//! which is what a solve costs when the machine is shared by other jobs.
 
 use criterion::measurement::{Measurement, ValueFormatter};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -21,11 +21,13 @@ const STEPS: usize = 200;
 struct ThreadCpu;
 
 fn thread_cpu_ns() -> u64 {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap_or_default();
-    text.split_whitespace()
-        .next()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(0)
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec through a valid pointer.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
 }
 
 impl Measurement for ThreadCpu {

@@ -68,3 +68,38 @@ fn solve_does_not_allocate() {
         );
     }
 }
+
+#[test]
+fn solve_wrench_does_not_allocate() {
+    use nalgebra::{DMatrix, DVector};
+    use tendon_core::model::ForceDistribution;
+    let (layout, p, basis) = instance(&Shape::hand(), 11);
+    let n = layout.dim;
+    // A distribution whose right inverse maps the unit wrench e₁ to the instance's f̄_p.
+    let mut right_inverse = DMatrix::zeros(n, 6);
+    right_inverse.set_column(0, &DVector::from_column_slice(&p));
+    let dist = ForceDistribution {
+        gbar: DMatrix::zeros(6, n),
+        kbar: DVector::from_element(n, 1.0),
+        stiffness_map: DMatrix::zeros(n, 0),
+        right_inverse,
+        basis: basis.clone(),
+        internal: DMatrix::zeros(n, 0),
+        rank: 6,
+    };
+    let mut opt = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+    let reference = opt.solve(&p, basis.as_view(), false).unwrap().clone();
+    let wrenches: Vec<[f64; 6]> = (0..20)
+        .map(|k| [1.0 + 0.001 * k as f64, 0.0, 0.0, 0.0, 0.0, 0.0])
+        .collect();
+    let before = allocations();
+    let mut first_cost = 0.0;
+    for (k, w) in wrenches.iter().enumerate() {
+        let sol = opt.solve_wrench(&dist, w, k > 0).unwrap();
+        if k == 0 {
+            first_cost = sol.cost;
+        }
+    }
+    assert_eq!(allocations() - before, 0);
+    assert!((first_cost - reference.cost).abs() <= 1e-9 * reference.cost);
+}

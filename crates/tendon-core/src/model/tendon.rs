@@ -207,7 +207,7 @@ mod tests {
     fn body_frame_block_is_the_transformed_palm_wrench() {
         let t = tendon(vec![(1, [0.0, 0.1, 0.0]), (0, [0.0, 0.1, -0.5])]);
         let pose = Isometry3::new(Vector3::new(0.2, 0.0, 0.3), Vector3::new(0.0, 0.4, 0.0));
-        let tm = tendon_matrix(&[t.clone()], &[pose]);
+        let tm = tendon_matrix(std::slice::from_ref(&t), &[pose]);
         let pts = route_in_palm(&t, &[pose]);
         let wp = t.wrench_on(1, &pts);
         // The force in {B} is Rᵀ f^P; the moment about the body origin is Rᵀ((p_i − o) × f).

@@ -108,6 +108,9 @@ pub struct TensionSolution {
     pub status: Status,
     /// Newton steps taken.
     pub iterations: usize,
+    /// Hessian evaluations and factorizations (≤ iterations + 1; a warm start may reuse the
+    /// previous solve's factor and evaluate none).
+    pub hessians: usize,
     /// Cost V(y) of (30) at the returned y.
     pub cost: f64,
     /// Largest constraint value σ/ν: negative when every constraint holds.
@@ -174,10 +177,18 @@ pub struct TensionOptimizer {
     step: Vec<f64>,
     dir: Vec<f64>,
     trial: Vec<f64>,
+    /// ∇_f̄ V at the last point evaluated by `phi` (zero on unconstrained rows).
+    gfull: Vec<f64>,
+    /// (t, φ(t)) of the last `phi` evaluation.
+    phi_at: Option<(f64, f64)>,
     tmp: DMatrix<f64>,
     has_previous: bool,
     /// The next warm start uses the y given by [`TensionOptimizer::set_warm_start`] as is.
     given_y: bool,
+    /// `chol` holds the factor of a Hessian of the last solve.
+    factor_valid: bool,
+    /// AVX2 + FMA kernels for the Hessian assembly.
+    simd: bool,
     solution: TensionSolution,
 }
 
@@ -229,12 +240,17 @@ impl TensionOptimizer {
             step: vec![0.0; e],
             dir: vec![0.0; n],
             trial: vec![0.0; n],
+            gfull: vec![0.0; n],
+            phi_at: None,
             tmp: DMatrix::zeros(e, MAX_LOCAL),
             has_previous: false,
             given_y: false,
+            factor_valid: false,
+            simd: simd_available(),
             solution: TensionSolution {
                 status: Status::IterationCap,
                 iterations: 0,
+                hessians: 0,
                 cost: f64::NAN,
                 max_sigma: f64::NAN,
                 y: vec![0.0; e],
@@ -271,6 +287,7 @@ impl TensionOptimizer {
     /// Forgets the previous solution (the next warm start is cold).
     pub fn reset(&mut self) {
         self.has_previous = false;
+        self.factor_valid = false;
     }
 
     /// Sets the y a warm start will begin from (e.g. restored from a log). Length e.
@@ -345,8 +362,11 @@ impl TensionOptimizer {
         } else if self.settings.warm_start_mode == WarmStartMode::Forces && !self.given_y {
             self.project_previous_forces();
         }
+        // The previous solve's Hessian factor is a good first model when only f̄_p (and E,
+        // continuously) changed: reuse it for a warm start by parameters.
+        let reuse = warm && self.factor_valid;
         self.given_y = false;
-        self.run_newton();
+        self.run_newton(reuse);
         self.has_previous = true;
     }
 
@@ -380,9 +400,11 @@ impl TensionOptimizer {
         for a in 0..e {
             self.solution.y[a] = self.step[a];
         }
+        // The factor now holds EᵀE, not a Hessian.
+        self.factor_valid = false;
     }
 
-    fn run_newton(&mut self) {
+    fn run_newton(&mut self, reuse: bool) {
         let (n, e) = (self.layout.dim, self.layout.free);
         {
             let y = &self.solution.y;
@@ -393,17 +415,27 @@ impl TensionOptimizer {
         }
         let mut converged = false;
         let mut iterations = 0;
-        let mut cost = self.assemble(true);
-        while iterations < self.settings.max_iterations {
-            if e == 0 {
+        if e == 0 {
+            let cost = self.assemble(false);
+            self.finish(cost, 0, true);
+            return;
+        }
+        // Newton steps with a Hessian factor that is refreshed only when the previous one stops
+        // paying: after a damped step, or when the decrement did not shrink tenfold.
+        self.solution.hessians = 0;
+        let mut fresh = !reuse;
+        let mut cost = self.assemble(fresh);
+        if fresh {
+            self.factor();
+        }
+        self.back_solve();
+        let mut decrement = -dot(&self.grad, &self.step);
+        loop {
+            if decrement.is_finite() && self.small(decrement, cost) {
                 converged = true;
                 break;
             }
-            self.factor();
-            self.back_solve();
-            let decrement = -dot(&self.grad, &self.step);
-            if !(decrement.is_finite()) || self.small(decrement, cost) {
-                converged = true;
+            if iterations >= self.settings.max_iterations {
                 break;
             }
             let et = self.et.as_slice();
@@ -411,30 +443,66 @@ impl TensionOptimizer {
                 self.dir[i] = dot(&et[i * e..(i + 1) * e], &self.step);
             }
             // The damping ζ of (32): t minimizes φ(t) = V(y + tΔy) along the Newton direction.
-            let Some(t) = self.line_search(cost, decrement) else {
-                // No decrease representable in floating point: y is a minimizer to precision.
-                converged = true;
-                break;
+            let step = if decrement.is_finite() && decrement > 0.0 {
+                self.line_search(cost, decrement)
+            } else {
+                None
+            };
+            let Some(t) = step else {
+                if fresh {
+                    // No decrease representable in floating point: y is a minimizer to precision.
+                    converged = true;
+                    break;
+                }
+                cost = self.assemble(true);
+                self.factor();
+                fresh = true;
+                self.back_solve();
+                decrement = -dot(&self.grad, &self.step);
+                continue;
             };
             for a in 0..e {
                 self.solution.y[a] += t * self.step[a];
             }
             self.solution.fbar.copy_from_slice(&self.trial);
             iterations += 1;
-            // Cheap test first: the decrement at the new point with the previous Hessian factor
-            // (gradient only, no new Hessian); near the minimizer both Hessians agree.
-            cost = self.assemble(false);
+            // The decrement at the new point with the current factor (gradient only, from the
+            // line search's last evaluation when it was at the accepted step).
+            cost = match self.phi_at {
+                Some((tp, v)) if tp == t => {
+                    self.gradient_from_full();
+                    v
+                }
+                _ => self.assemble(false),
+            };
             self.back_solve();
             let estimate = -dot(&self.grad, &self.step);
-            if estimate.is_finite() && self.small(estimate, cost) {
-                converged = true;
-                break;
+            if estimate.is_finite()
+                && (self.small(estimate, cost) || (t == 1.0 && estimate <= 0.1 * decrement))
+            {
+                decrement = estimate;
+                fresh = false;
+                continue;
             }
-            if iterations < self.settings.max_iterations {
-                cost = self.assemble(true);
-            }
+            cost = self.assemble(true);
+            self.factor();
+            fresh = true;
+            self.back_solve();
+            decrement = -dot(&self.grad, &self.step);
         }
         self.finish(cost, iterations, converged);
+    }
+
+    /// grad = Eᵀ gfull.
+    fn gradient_from_full(&mut self) {
+        let e = self.layout.free;
+        let et = self.et.as_slice();
+        self.grad.fill(0.0);
+        for (i, &gi) in self.gfull.iter().enumerate() {
+            if gi != 0.0 {
+                axpy(gi, &et[i * e..(i + 1) * e], &mut self.grad);
+            }
+        }
     }
 
     /// The stopping test λ²/2 ≤ tolerance · V.
@@ -501,9 +569,11 @@ impl TensionOptimizer {
         Some(t)
     }
 
-    /// φ(t), φ'(t), φ''(t) with φ(t) = V(f̄ + t·dir); writes the point to `trial`.
+    /// φ(t), φ'(t), φ''(t) with φ(t) = V(f̄ + t·dir); writes the point to `trial`, ∇_f̄ V there
+    /// to `gfull` and (t, φ(t)) to `phi_at`.
     fn phi(&mut self, t: f64) -> (f64, f64, f64) {
         let n = self.layout.dim;
+        self.phi_at = None;
         for i in 0..n {
             self.trial[i] = self.solution.fbar[i] + t * self.dir[i];
         }
@@ -516,6 +586,7 @@ impl TensionOptimizer {
             let du = c.local(&self.dir);
             v += c.cost(&u, eps, &self.barrier, Some((&mut g, &mut h)));
             for a in 0..c.nc {
+                self.gfull[c.rows[a]] = g[a];
                 d1 += g[a] * du[a];
                 for b in 0..c.nc {
                     d2 += du[a] * h[a][b] * du[b];
@@ -525,10 +596,12 @@ impl TensionOptimizer {
         for tn in &self.tendons {
             let (a, b, c) = tn.cost(self.trial[tn.row], &self.barrier);
             let dt = self.dir[tn.row];
+            self.gfull[tn.row] = b;
             v += a;
             d1 += b * dt;
             d2 += c * dt * dt;
         }
+        self.phi_at = Some((t, v));
         (v, d1, d2)
     }
 
@@ -552,62 +625,50 @@ impl TensionOptimizer {
             let u = c.local(fbar);
             total += c.cost(&u, eps, &self.barrier, Some((&mut g, &mut hl)));
             let nc = c.nc;
+            let rows: [&[f64]; MAX_LOCAL] =
+                std::array::from_fn(|a| &et[c.rows[a] * e..(c.rows[a] + 1) * e]);
+            for a in 0..nc {
+                axpy(g[a], rows[a], &mut self.grad);
+            }
             if !hessian {
-                for a in 0..nc {
-                    axpy(
-                        g[a],
-                        &et[c.rows[a] * e..(c.rows[a] + 1) * e],
-                        &mut self.grad,
-                    );
-                }
                 continue;
             }
-            // tmp[:, b] = Σ_a H_loc[a][b] E[row_a, :]ᵀ
+            // tmp[:, b] = Σ_a H_loc[a][b] E[row_a, :]ᵀ, then H += Σ_a E[row_a, :]ᵀ tmp[:, a]ᵀ.
             for b in 0..nc {
                 let col = &mut tmp[b * e..(b + 1) * e];
                 col.fill(0.0);
                 for a in 0..nc {
                     let s = hl[a][b];
                     if s != 0.0 {
-                        axpy(s, &et[c.rows[a] * e..(c.rows[a] + 1) * e], col);
+                        axpy(s, rows[a], col);
                     }
                 }
             }
-            for a in 0..nc {
-                let row = &et[c.rows[a] * e..(c.rows[a] + 1) * e];
-                axpy(g[a], row, &mut self.grad);
-                let col = &tmp[a * e..(a + 1) * e];
-                // H[i][j] += E[row_a, i] tmp[j, a], lower triangle j ≤ i (column-major h[j*e + i]).
-                for j in 0..e {
-                    let tj = col[j];
-                    if tj == 0.0 {
-                        continue;
-                    }
-                    let hcol = &mut h[j * e..(j + 1) * e];
-                    for i in j..e {
-                        hcol[i] += row[i] * tj;
-                    }
-                }
-            }
+            add_block(h, e, &rows[..nc], tmp, self.simd);
         }
-        for t in &self.tendons {
-            let (v, d1, d2) = t.cost(fbar[t.row], &self.barrier);
-            total += v;
-            let row = &et[t.row * e..(t.row + 1) * e];
-            axpy(d1, row, &mut self.grad);
+        // Tendons: H += Σ_h ν''_h E[row_h, :]ᵀ E[row_h, :], four at a time.
+        for chunk in self.tendons.chunks(MAX_LOCAL) {
+            let k = chunk.len();
+            for (slot, t) in chunk.iter().enumerate() {
+                let (v, d1, d2) = t.cost(fbar[t.row], &self.barrier);
+                total += v;
+                let row = &et[t.row * e..(t.row + 1) * e];
+                axpy(d1, row, &mut self.grad);
+                if hessian {
+                    let col = &mut tmp[slot * e..(slot + 1) * e];
+                    for (c, r) in col.iter_mut().zip(row) {
+                        *c = d2 * r;
+                    }
+                }
+            }
             if !hessian {
                 continue;
             }
-            for j in 0..e {
-                let s = d2 * row[j];
-                if s == 0.0 {
-                    continue;
-                }
-                let hcol = &mut h[j * e..(j + 1) * e];
-                for i in j..e {
-                    hcol[i] += row[i] * s;
-                }
-            }
+            let rows: [&[f64]; MAX_LOCAL] = std::array::from_fn(|a| {
+                let r = chunk.get(a).map_or(0, |t| t.row);
+                &et[r * e..(r + 1) * e]
+            });
+            add_block(h, e, &rows[..k], tmp, self.simd);
         }
         total
     }
@@ -633,6 +694,8 @@ impl TensionOptimizer {
                 shift * 100.0
             };
         }
+        self.factor_valid = true;
+        self.solution.hessians += 1;
     }
 
     /// Δy = −(L Lᵀ)⁻¹ g with the factor in `chol`, into `step`.
@@ -642,20 +705,17 @@ impl TensionOptimizer {
         for i in 0..e {
             self.step[i] = -self.grad[i];
         }
-        // L z = −g (forward), Lᵀ Δy = z (backward); L column-major, l[j*e + i] = L[i][j].
+        // L z = −g (forward), Lᵀ Δy = z (backward); L row-major, l[i*e + k] = L[i][k].
         for i in 0..e {
-            let mut s = self.step[i];
-            for j in 0..i {
-                s -= l[j * e + i] * self.step[j];
-            }
+            let s = self.step[i] - dot(&l[i * e..i * e + i], &self.step[..i]);
             self.step[i] = s / l[i * e + i];
         }
         for i in (0..e).rev() {
-            let mut s = self.step[i];
-            for j in i + 1..e {
-                s -= l[i * e + j] * self.step[j];
+            let x = self.step[i] / l[i * e + i];
+            self.step[i] = x;
+            for (z, lik) in self.step[..i].iter_mut().zip(&l[i * e..i * e + i]) {
+                *z -= lik * x;
             }
-            self.step[i] = s / l[i * e + i];
         }
     }
 
@@ -741,29 +801,106 @@ fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
     }
 }
 
-/// Cholesky factor L (lower, column-major, `l[j*n + i] = L[i][j]`) of `a + shift·I`, reading the
-/// lower triangle of `a`. False when the matrix is not numerically positive definite.
+/// Cholesky factor L of `a + shift·I`, reading the lower triangle of the column-major `a`
+/// (`a[j*n + i]` = A[i][j], i ≥ j) and writing L row-major (`l[i*n + k]` = L[i][k], k ≤ i) so
+/// that every inner product runs over contiguous memory. False when the matrix is not
+/// numerically positive definite.
 fn cholesky_lower(a: &[f64], l: &mut [f64], n: usize, shift: f64) -> bool {
-    for j in 0..n {
-        let mut d = a[j * n + j] + shift;
-        for k in 0..j {
-            let v = l[k * n + j];
-            d -= v * v;
-        }
-        if !(d > 0.0 && d.is_finite()) {
-            return false;
-        }
-        let d = d.sqrt();
-        l[j * n + j] = d;
-        for i in j + 1..n {
-            let mut s = a[j * n + i];
-            for k in 0..j {
-                s -= l[k * n + i] * l[k * n + j];
+    for i in 0..n {
+        for j in 0..=i {
+            let (ri, rj) = (&l[i * n..i * n + j], &l[j * n..j * n + j]);
+            let mut s = a[j * n + i] - dot(ri, rj);
+            if i == j {
+                s += shift;
+                if !(s > 0.0 && s.is_finite()) {
+                    return false;
+                }
+                l[i * n + i] = s.sqrt();
+            } else {
+                l[i * n + j] = s / l[j * n + j];
             }
-            l[j * n + i] = s / d;
         }
     }
     true
+}
+
+/// `H += Σ_r a_rᵀ b_r` (lower triangle) for up to [`MAX_LOCAL`] rows `a` of E and the matching
+/// columns of `tmp` (`b_r = tmp[r*e..(r+1)*e]`). With `simd` (AVX2 and FMA detected at
+/// construction) the same code is compiled for those instructions.
+fn add_block(h: &mut [f64], e: usize, a: &[&[f64]], tmp: &[f64], simd: bool) {
+    #[cfg(target_arch = "x86_64")]
+    if simd {
+        // SAFETY: `simd` is set only when the CPU reports AVX2 and FMA.
+        unsafe { add_block_avx2(h, e, a, tmp) };
+        return;
+    }
+    let _ = simd;
+    add_block_impl::<false>(h, e, a, tmp);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn add_block_avx2(h: &mut [f64], e: usize, a: &[&[f64]], tmp: &[f64]) {
+    add_block_impl::<true>(h, e, a, tmp);
+}
+
+/// Whether the CPU supports the `simd` path of [`add_block`].
+fn simd_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+#[inline(always)]
+fn add_block_impl<const FMA: bool>(h: &mut [f64], e: usize, a: &[&[f64]], tmp: &[f64]) {
+    let b = |r: usize| &tmp[r * e..(r + 1) * e];
+    match a.len() {
+        0 => {}
+        1 => add_outer_lower::<1, FMA>(h, e, [a[0]], [b(0)]),
+        2 => add_outer_lower::<2, FMA>(h, e, [a[0], a[1]], [b(0), b(1)]),
+        3 => add_outer_lower::<3, FMA>(h, e, [a[0], a[1], a[2]], [b(0), b(1), b(2)]),
+        _ => add_outer_lower::<4, FMA>(h, e, [a[0], a[1], a[2], a[3]], [b(0), b(1), b(2), b(3)]),
+    }
+}
+
+/// `H[i][j] += Σ_r a_r[i] b_r[j]` (H column-major, `h[j*e + i]`): K rows of E at once,
+/// so each entry of H is loaded and stored once per K rank-one terms.
+#[inline(always)]
+fn add_outer_lower<const K: usize, const FMA: bool>(
+    h: &mut [f64],
+    e: usize,
+    a: [&[f64]; K],
+    b: [&[f64]; K],
+) {
+    for r in 0..K {
+        assert!(a[r].len() == e && b[r].len() == e);
+    }
+    for j in 0..e {
+        let bj: [f64; K] = std::array::from_fn(|r| b[r][j]);
+        if bj.iter().all(|v| *v == 0.0) {
+            continue;
+        }
+        // The whole column (both triangles): fixed-length loops vectorize without remainders
+        // that a triangle's varying lengths would leave; the Cholesky reads the lower half.
+        let col = &mut h[j * e..(j + 1) * e];
+        let ar: [&[f64]; K] = std::array::from_fn(|r| &a[r][..e]);
+        for (idx, hv) in col.iter_mut().enumerate() {
+            let mut acc = 0.0;
+            for r in 0..K {
+                acc = if FMA {
+                    ar[r][idx].mul_add(bj[r], acc)
+                } else {
+                    acc + ar[r][idx] * bj[r]
+                };
+            }
+            *hv += acc;
+        }
+    }
 }
 
 #[cfg(test)]

@@ -104,6 +104,7 @@ fn symmetric_bounds_give_the_midpoint() {
     let layout = one_contact_layout(1.0, 3.0, 0.1);
     let settings = Settings {
         smoothing: 1e-9,
+        tolerance: 1e-14,
         ..Settings::default()
     };
     let mut opt = TensionOptimizer::new(&layout, settings).unwrap();
