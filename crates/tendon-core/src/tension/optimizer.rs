@@ -454,11 +454,8 @@ impl TensionOptimizer {
                     converged = true;
                     break;
                 }
-                cost = self.assemble(true);
-                self.factor();
+                (cost, decrement) = self.refresh();
                 fresh = true;
-                self.back_solve();
-                decrement = -dot(&self.grad, &self.step);
                 continue;
             };
             for a in 0..e {
@@ -484,13 +481,19 @@ impl TensionOptimizer {
                 fresh = false;
                 continue;
             }
-            cost = self.assemble(true);
-            self.factor();
+            (cost, decrement) = self.refresh();
             fresh = true;
-            self.back_solve();
-            decrement = -dot(&self.grad, &self.step);
         }
         self.finish(cost, iterations, converged);
+    }
+
+    /// A fresh Newton step at the current point: cost, gradient, Hessian, factor, Δy; returns
+    /// (cost, decrement λ²).
+    fn refresh(&mut self) -> (f64, f64) {
+        let cost = self.assemble(true);
+        self.factor();
+        self.back_solve();
+        (cost, -dot(&self.grad, &self.step))
     }
 
     /// grad = Eᵀ gfull.
