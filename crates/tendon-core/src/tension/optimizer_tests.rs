@@ -30,7 +30,7 @@ fn grad_hess_at(opt: &mut TensionOptimizer, y: &[f64]) -> (f64, Vec<f64>, DMatri
         opt.solution.fbar[i] =
             opt.particular[i] + (0..e).map(|j| opt.et[(j, i)] * y[j]).sum::<f64>();
     }
-    let v = opt.assemble();
+    let v = opt.assemble(true);
     let mut h = opt.hess.clone();
     for i in 0..e {
         for j in i + 1..e {
@@ -104,6 +104,7 @@ fn symmetric_bounds_give_the_midpoint() {
     let layout = one_contact_layout(1.0, 3.0, 0.1);
     let settings = Settings {
         smoothing: 1e-9,
+        tolerance: 1e-14,
         ..Settings::default()
     };
     let mut opt = TensionOptimizer::new(&layout, settings).unwrap();
