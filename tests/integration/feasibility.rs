@@ -174,9 +174,8 @@ proptest! {
         }
         for j in 0..a.m() {
             let rows: Vec<Vec<i8>> = (0..a.m()).filter(|&k| k != j).map(|k| a.row(k).to_vec()).collect();
-            let without = rows.is_empty().then_some(false).unwrap_or_else(|| {
-                is_feasible_exact(&NormalizedMatrix::from_rows(&rows).unwrap()).unwrap()
-            });
+            let without = !rows.is_empty()
+                && is_feasible_exact(&NormalizedMatrix::from_rows(&rows).unwrap()).unwrap();
             prop_assert_eq!(r.passive_tendons.contains(&j), r.feasible && without);
             prop_assert_eq!(r.active_tendons.contains(&j), !r.passive_tendons.contains(&j));
         }

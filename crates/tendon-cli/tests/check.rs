@@ -42,7 +42,11 @@ fn json_report_of_examples() {
     assert!(v["reason"].is_null());
 
     let out = tendon(&["check", &example("fig1"), "--json"], None);
-    assert_eq!(out.status.code(), Some(0), "an infeasible verdict still exits 0");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "an infeasible verdict still exits 0"
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["feasible"], false);
     assert_eq!(v["reason"]["kind"], "too_few_tendons");
@@ -56,18 +60,32 @@ fn readable_table_from_stdin_text() {
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("verdict:  feasible"), "{text}");
     assert!(text.contains("passive:  t1, t2"), "{text}");
-    assert!(text.contains("warning:  tendons 1 and 2 are parallel"), "{text}");
+    assert!(
+        text.contains("warning:  tendons 1 and 2 are parallel"),
+        "{text}"
+    );
     let out = tendon(&["check", &example("eq7")], None);
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("q1  q2") && text.contains("t3   0  -1"), "{text}");
+    assert!(
+        text.contains("q1  q2") && text.contains("t3   0  -1"),
+        "{text}"
+    );
 }
 
 #[test]
 fn limited_joints_reason() {
-    let out = tendon(&["check", "-", "--json"], Some("[[1, 1], [-1, 1], [1, -1]]"));
+    let out = tendon(
+        &["check", "-", "--json"],
+        Some("[[1, 1], [-1, 1], [1, -1]]"),
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["reason"]["kind"], "limited");
-    assert!(v["reason"]["message"].as_str().unwrap().contains("eqs 27-28"));
+    assert!(
+        v["reason"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("eqs 27-28")
+    );
 }
 
 #[test]

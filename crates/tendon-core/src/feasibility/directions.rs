@@ -123,7 +123,7 @@ impl DirectionTable {
             }
         }
         let mut full = vec![u64::MAX; words];
-        if len % 64 != 0 {
+        if !len.is_multiple_of(64) {
             full[words - 1] = (1u64 << (len % 64)) - 1;
         }
         DirectionTable {

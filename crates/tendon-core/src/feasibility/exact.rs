@@ -323,7 +323,7 @@ impl Wedge {
                 let x = i64::from(r[c]);
                 if x != 0 {
                     let minor = w[self.position[(mask & !(1 << c)) as usize]];
-                    sum += if (k + t) % 2 == 0 {
+                    sum += if (k + t).is_multiple_of(2) {
                         x * minor
                     } else {
                         -x * minor
