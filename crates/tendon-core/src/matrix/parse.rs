@@ -148,15 +148,22 @@ fn parse_text(text: &str, source_name: &str) -> Result<StructureMatrix> {
     StructureMatrix::from_rows_named(&rows, source_name)
 }
 
-/// A sign string is made only of `+`, `-`, `0` and has at least one `+` or two characters
-/// (so that a lone `-1` or `0` still reads as a number).
+/// A sign string is a line without separators made only of `+`, `-`, `0` (`+-0`, `-0`, `00`), or a
+/// line whose whitespace-separated tokens are all single signs (`+ - 0`). A line without separators of
+/// one character reads as a number when it is one (`0`), so `-1`, `0.5` and `1e-3` stay numbers.
 fn is_sign_string(line: &str) -> bool {
-    let compact: String = line.chars().filter(|c| !c.is_whitespace()).collect();
-    !compact.is_empty()
-        && compact.chars().all(|c| matches!(c, '+' | '-' | '0'))
-        && (compact.contains('+')
-            || compact.chars().filter(|&c| c == '-').count() > 1
-            || compact == "-")
+    let is_sign = |c: char| matches!(c, '+' | '-' | '0');
+    let has_separator = line.contains(|c: char| c.is_whitespace() || c == ',' || c == ';');
+    if has_separator {
+        let tokens: Vec<&str> = line
+            .split(|c: char| c.is_whitespace() || c == ',' || c == ';')
+            .filter(|t| !t.is_empty())
+            .collect();
+        tokens.iter().all(|t| matches!(*t, "+" | "-" | "0"))
+            && tokens.iter().any(|t| matches!(*t, "+" | "-"))
+    } else {
+        line.chars().all(is_sign) && (line.len() >= 2 || line == "+" || line == "-")
+    }
 }
 
 #[cfg(test)]
@@ -186,6 +193,9 @@ mod tests {
         let e = parse_str("1 x\n", "h").unwrap_err();
         assert!(e.to_string().starts_with("h:1: 'x'"));
         let e = parse_str("  \n# only a comment\n", "e").unwrap_err();
+        assert_eq!(parse_str("-0\n+-\n", "s").unwrap().to_rows(), vec![vec![-1.0, 0.0], vec![1.0, -1.0]]);
+        assert_eq!(parse_str("+ - 0\n", "s").unwrap().to_rows(), vec![vec![1.0, -1.0, 0.0]]);
+        assert_eq!(parse_str("-1 0\n", "s").unwrap().to_rows(), vec![vec![-1.0, 0.0]]);
         assert!(matches!(e, TendonError::Empty { .. }));
         let e = parse_str("1 2\n", "n")
             .unwrap()
