@@ -194,3 +194,19 @@ fn crank_has_unilateral_singularities_where_sigma_does_not_vanish() {
     assert!(zero_uf.iter().any(|c| c.2 > 0.1));
     assert!(curve.iter().any(|c| c.1 > 0.0));
 }
+
+#[test]
+fn powell_finds_a_ud_g_maximum_on_the_isotropic_ridge() {
+    use tendon_core::dexterity::tables::optimize;
+    let rotations = so3_samples(1000);
+    let start = Spherical::new(1.0, 1.3).unwrap();
+    let (best, evals) = optimize(&rotations, (start.lb, start.lp), false).unwrap();
+    let g = |m: &Spherical| spherical_global(m, &rotations, false).unwrap().ud_g;
+    let paper_a = Spherical::new(1.024091, 1.100127).unwrap();
+    assert!(g(&best) >= g(&start) && g(&best) >= g(&paper_a) - 1e-12);
+    assert!(evals > 10);
+    // The ridge of Fig. 5 is near the isotropic designs l_b = l_p.
+    assert!((best.lp / best.lb - 1.0).abs() < 0.15, "{best:?}");
+    // Its inversion is the second maximum (Table 1, B) with the same UD_g.
+    assert!((g(&best.inverted()) - g(&best)).abs() < 1e-12);
+}

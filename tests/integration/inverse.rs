@@ -67,9 +67,9 @@ fn compare(a: &StructureMatrix, tau: &[f64], criterion: Criterion, f_min: f64, m
         closed.objective,
         lp.objective
     );
-    for i in 0..a.n() {
+    for (i, want) in tau.iter().enumerate() {
         let t: f64 = (0..a.m()).map(|j| a.get(j, i) * closed.forces[j]).sum();
-        assert!((t - tau[i]).abs() < 1e-9);
+        assert!((t - want).abs() < 1e-9);
     }
     assert!(closed.forces.iter().all(|&f| f >= f_min - 1e-12));
 }

@@ -28,10 +28,10 @@ pub struct Args {
     #[arg(long, requires_all = ["lb", "lp"])]
     pub spherical: bool,
     /// Base offset l_b (l_d = 1).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub lb: Option<f64>,
     /// Base height l_p (l_d = 1).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub lp: Option<f64>,
     /// Euler angles ψ,φ,θ (deg) of the spherical platform for the local measures.
     #[arg(
