@@ -1,8 +1,8 @@
 //! Integration tests of tendon, one module per capability.
 mod canonical;
 mod design;
+mod dexterity;
 mod enumerate;
 mod feasibility;
-mod dexterity;
 mod inverse;
 mod tension;
