@@ -1,2 +1,3 @@
 //! Integration tests of tendon, one module per capability.
+mod simulate;
 mod tension;

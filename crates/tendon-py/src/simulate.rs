@@ -1,8 +1,147 @@
-//! Python functions of the `simulate` capability (filled in by its issue).
+//! Python functions of the `simulate` capability: the hand simulation of section VI.
 
+use crate::convert::{py_err, to_array1, to_array2};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use tendon_core::sim::{self, Hand, HandSpec, LogOptions, SimOptions};
+
+/// Simulates the three-finger hand of Gabiccini, Branchetti & Bicchi (ICRA 2011), section VI.
+///
+/// Args:
+///     hand: path of a hand description (TOML); the bundled default when None.
+///     hand_toml: the description as TOML text (instead of a path).
+///     duration: simulated time in seconds (default 3).
+///     out: if given, the MCAP log is written there (atomically).
+///     viz_every: write /tf every this many control steps.
+///
+/// Returns:
+///     dict with numpy arrays ``time`` (n), ``object_position`` (n×3, m),
+///     ``object_orientation`` (n×4 quaternions x, y, z, w), ``reference_position`` (n×3),
+///     ``tensions`` (n×r commanded, N), ``actual_tensions`` (n×r), ``contact_forces``
+///     (n×s mean penalty force components in their contact frames), ``commanded_forces`` (n×s),
+///     ``sigma`` (n×(3·connections), Table I values of the actual forces), and
+///     ``contact_names``, ``contact_offsets``, ``tendon_names`` (lists) and ``summary`` (dict).
+///
+/// Raises:
+///     ValueError: bad hand description or duration, or a failed simulation.
+#[pyfunction]
+#[pyo3(signature = (hand=None, hand_toml=None, duration=3.0, out=None, viz_every=10))]
+fn simulate_hand<'py>(
+    py: Python<'py>,
+    hand: Option<std::path::PathBuf>,
+    hand_toml: Option<String>,
+    duration: f64,
+    out: Option<std::path::PathBuf>,
+    viz_every: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let spec = match (hand, hand_toml) {
+        (Some(_), Some(_)) => {
+            return Err(pyo3::exceptions::PyValueError::new_err(
+                "give hand or hand_toml, not both",
+            ));
+        }
+        (Some(p), None) => {
+            let text = std::fs::read_to_string(&p).map_err(|e| {
+                pyo3::exceptions::PyValueError::new_err(format!("{}: {e}", p.display()))
+            })?;
+            HandSpec::from_toml(&text, &p.display().to_string()).map_err(py_err)?
+        }
+        (None, Some(t)) => HandSpec::from_toml(&t, "<hand_toml>").map_err(py_err)?,
+        (None, None) => HandSpec::default_hand(),
+    };
+    let model = Hand::build(&spec).map_err(py_err)?;
+    let res = sim::simulate(
+        &model,
+        &SimOptions {
+            duration,
+            ..SimOptions::default()
+        },
+    )
+    .map_err(py_err)?;
+    if let Some(p) = out {
+        let bytes = sim::mcap_bytes(
+            &res,
+            &LogOptions {
+                viz_every: viz_every.max(1),
+            },
+        )
+        .map_err(py_err)?;
+        tendon_core::io::write_atomic(&p, &bytes).map_err(py_err)?;
+    }
+    let r = &res.records;
+    let rows = |f: &dyn Fn(&sim::run::StepRecord) -> Vec<f64>| -> Vec<Vec<f64>> {
+        r.iter().map(f).collect()
+    };
+    let d = PyDict::new(py);
+    d.set_item(
+        "time",
+        to_array1(py, &r.iter().map(|s| s.t).collect::<Vec<_>>()),
+    )?;
+    d.set_item(
+        "object_position",
+        to_array2(py, &rows(&|s| s.position.as_slice().to_vec()))?,
+    )?;
+    d.set_item(
+        "object_orientation",
+        to_array2(
+            py,
+            &rows(&|s| {
+                vec![
+                    s.orientation.i,
+                    s.orientation.j,
+                    s.orientation.k,
+                    s.orientation.w,
+                ]
+            }),
+        )?,
+    )?;
+    d.set_item(
+        "reference_position",
+        to_array2(py, &rows(&|s| s.reference.as_slice().to_vec()))?,
+    )?;
+    d.set_item("tensions", to_array2(py, &rows(&|s| s.tensions.clone()))?)?;
+    d.set_item(
+        "actual_tensions",
+        to_array2(py, &rows(&|s| s.actual_tensions.clone()))?,
+    )?;
+    d.set_item(
+        "contact_forces",
+        to_array2(py, &rows(&|s| s.forces.clone()))?,
+    )?;
+    d.set_item(
+        "commanded_forces",
+        to_array2(py, &rows(&|s| s.commanded.clone()))?,
+    )?;
+    d.set_item(
+        "sigma",
+        to_array2(py, &rows(&|s| s.sigma.iter().flatten().copied().collect()))?,
+    )?;
+    d.set_item(
+        "contact_names",
+        res.hand
+            .connections
+            .iter()
+            .map(|c| c.name.clone())
+            .collect::<Vec<_>>(),
+    )?;
+    d.set_item("contact_offsets", res.offsets.clone())?;
+    d.set_item(
+        "tendon_names",
+        res.hand
+            .tendons
+            .iter()
+            .map(|t| t.name.clone())
+            .collect::<Vec<_>>(),
+    )?;
+    let summary = serde_json::to_string(&res.summary)
+        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    let json = py.import("json")?;
+    d.set_item("summary", json.call_method1("loads", (summary,))?)?;
+    Ok(d)
+}
 
 /// Registers this module's functions on `m`.
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(simulate_hand, m)?)?;
     Ok(())
 }

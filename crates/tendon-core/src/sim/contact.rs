@@ -5,9 +5,9 @@
 
 use super::hand::{Connection, ConnectionKind};
 use super::montana::{self, flip};
-use super::rigid::BodyState;
+use super::rigid::{BodyState, rotation_vector};
 use super::surface::LocalGeometry;
-use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
+use nalgebra::{Matrix3, Vector2, Vector3};
 
 /// Geometry and kinematics of one connection at the current state, in {C_i}.
 #[derive(Debug, Clone, Copy)]
@@ -37,7 +37,11 @@ fn pose_of(bodies: &[BodyState], b: Option<usize>) -> Option<&BodyState> {
 }
 
 /// Evaluates the connection `c` at the state `bodies` with contact coordinates `coords`.
-pub fn geometry(c: &Connection, bodies: &[BodyState], coords: &montana::ContactCoords) -> ContactGeom {
+pub fn geometry(
+    c: &Connection,
+    bodies: &[BodyState],
+    coords: &montana::ContactCoords,
+) -> ContactGeom {
     let (ri_b, pi_b, gi) = c.surf_i.frame_in_body(coords.alpha_i);
     let (rk_b, pk_b, gk) = c.surf_k.frame_in_body(coords.alpha_k);
     let (frame, p_i, vi, wi) = match pose_of(bodies, c.body_i) {
@@ -53,8 +57,7 @@ pub fn geometry(c: &Connection, bodies: &[BodyState], coords: &montana::ContactC
     let p_k = sk.position() + rk * pk_b;
     let fk = rk * rk_b;
     let ideal = frame * flip(coords.psi);
-    let err = Rotation3::from_matrix_unchecked(fk * ideal.transpose());
-    let rot_w = err.scaled_axis();
+    let rot_w = rotation_vector(&(fk * ideal.transpose()));
     let ft = frame.transpose();
     ContactGeom {
         frame,
@@ -111,7 +114,11 @@ pub fn penalty(c: &Connection, d: &Damping, g: &ContactGeom) -> [f64; 5] {
 }
 
 /// Force and moment in {P} of the force components `f` (as from [`penalty`]) acting on body k.
-pub fn world_force(kind: ConnectionKind, frame: &Matrix3<f64>, f: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
+pub fn world_force(
+    kind: ConnectionKind,
+    frame: &Matrix3<f64>,
+    f: &[f64],
+) -> (Vector3<f64>, Vector3<f64>) {
     let force = frame * Vector3::new(f[0], f[1], f[2]);
     let mut m = Vector3::zeros();
     for (n, &a) in kind.moment_axes().iter().enumerate() {

@@ -14,11 +14,13 @@
 use super::contact::ContactGeom;
 use super::hand::ConnectionKind;
 use super::reference::Reference;
-use super::rigid::{BodyState, world_inertia};
+use super::rigid::{BodyState, rotation_vector, world_inertia};
 use super::system::{State, System};
 use crate::error::{Result, TendonError};
-use crate::tension::{ContactSpec, ProblemLayout, Settings, TendonSpec, TensionOptimizer, TensionSolution};
-use nalgebra::{DMatrix, DVector, Rotation3, Vector3};
+use crate::tension::{
+    ContactSpec, ProblemLayout, Settings, TendonSpec, TensionOptimizer, TensionSolution,
+};
+use nalgebra::{DMatrix, DVector, Vector3};
 
 /// Rank tolerance of the internal-force basis, relative to the largest column norm.
 pub const RANK_TOLERANCE: f64 = 1e-7;
@@ -77,7 +79,11 @@ pub fn table_one(kind: ConnectionKind, p: &super::hand::ContactParams, f: &[f64]
     let norm = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
     let m = f[kind.components() - 1].abs();
     let alpha = 1.0 / (1.0 + p.mu * p.mu).sqrt();
-    [norm - p.f_max, -f[2] + p.f_min, alpha * norm + p.torsion * m - f[2]]
+    [
+        norm - p.f_max,
+        -f[2] + p.f_min,
+        alpha * norm + p.torsion * m - f[2],
+    ]
 }
 
 impl Controller {
@@ -125,11 +131,16 @@ impl Controller {
             q.push(best.2 / best.0);
         }
         if chosen.is_empty() {
-            return Err(TendonError::Infeasible("the tendons produce no internal forces".into()));
+            return Err(TendonError::Infeasible(
+                "the tendons produce no internal forces".into(),
+            ));
         }
         chosen.sort_unstable();
         let e = chosen.len();
-        let settings = Settings { max_iterations: sys.hand.spec.control.max_iterations, ..Settings::default() };
+        let settings = Settings {
+            max_iterations: sys.hand.spec.control.max_iterations,
+            ..Settings::default()
+        };
         c.opt = TensionOptimizer::new(&layout(sys, e), settings)?;
         c.selection = chosen;
         c.rhs = DMatrix::zeros(n6, 1 + e);
@@ -146,6 +157,11 @@ impl Controller {
     /// The tendons whose internal-force columns span E.
     pub fn selection(&self) -> &[usize] {
         &self.selection
+    }
+
+    /// The constraints of the optimizer, in the order of its σ values.
+    pub fn constraints(&self) -> &[crate::tension::ConstraintRef] {
+        self.opt.constraints()
     }
 
     /// The particular solution f̄_p of the last step.
@@ -166,11 +182,15 @@ impl Controller {
         }
         self.w.gemm_tr(1.0, &self.gdt, &self.gdt, 0.0);
         let chol = self.w.clone().cholesky().ok_or_else(|| {
-            TendonError::Infeasible("Ḡ K̄ Ḡᵀ is singular: the tendons and contacts cannot balance every wrench".into())
+            TendonError::Infeasible(
+                "Ḡ K̄ Ḡᵀ is singular: the tendons and contacts cannot balance every wrench".into(),
+            )
         })?;
         self.rhs.column_mut(0).copy_from(fb);
         for (c, &j) in self.selection.iter().enumerate() {
-            self.rhs.column_mut(1 + c).copy_from(&self.gbar.column(sys.s + j));
+            self.rhs
+                .column_mut(1 + c)
+                .copy_from(&self.gbar.column(sys.s + j));
         }
         chol.solve_mut(&mut self.rhs);
         self.y.gemm_tr(1.0, &self.gbar, &self.rhs, 0.0);
@@ -189,9 +209,22 @@ impl Controller {
 
     /// One control step: the wrench (34) from the measured state `st` and the reference at step
     /// `k`, its distribution (35) and the tensions (36) (Γ = I: τ = t).
-    pub fn step(&mut self, sys: &System, st: &State, reference: &Reference, k: usize) -> Result<&TensionSolution> {
+    pub fn step(
+        &mut self,
+        sys: &System,
+        st: &State,
+        reference: &Reference,
+        k: usize,
+    ) -> Result<&TensionSolution> {
         let spec = &sys.hand.spec.control;
-        let fb = computed_torque(sys, &st.bodies, &reference.states[k], &reference.acc[k], spec.kp, spec.kv);
+        let fb = computed_torque(
+            sys,
+            &st.bodies,
+            &reference.states[k],
+            &reference.acc[k],
+            spec.kp,
+            spec.kv,
+        );
         self.distribute(sys, st, &fb)?;
         self.opt.solve(&self.fp, self.e.as_view(), true)
     }
@@ -208,9 +241,14 @@ pub fn computed_torque(
     kv: f64,
 ) -> DVector<f64> {
     let mut fb = DVector::zeros(6 * bodies.len());
-    for (j, ((s, r), body)) in bodies.iter().zip(reference).zip(&sys.hand.bodies).enumerate() {
+    for (j, ((s, r), body)) in bodies
+        .iter()
+        .zip(reference)
+        .zip(&sys.hand.bodies)
+        .enumerate()
+    {
         let ep = s.position() - r.position();
-        let er = Rotation3::from_matrix_unchecked(s.rotation() * r.rotation().transpose()).scaled_axis();
+        let er = rotation_vector(&(s.rotation() * r.rotation().transpose()));
         let al = acc[j][0] - kv * (s.v - r.v) - kp * ep;
         let aa = acc[j][1] - kv * (s.w - r.w) - kp * er;
         let inertia = world_inertia(&s.rotation(), &body.inertia);

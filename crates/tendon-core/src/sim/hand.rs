@@ -315,7 +315,10 @@ impl HandSpec {
             pos(&format!("finger.lengths[{j}]"), f.lengths[j])?;
             pos(&format!("finger.masses[{j}]"), f.masses[j])?;
             if !f.flexion[j].is_finite() || f.flexion[j].abs() > 80.0 {
-                return Err(format!("finger.flexion[{j}] must be within ±80 degrees, got {}", f.flexion[j]));
+                return Err(format!(
+                    "finger.flexion[{j}] must be within ±80 degrees, got {}",
+                    f.flexion[j]
+                ));
             }
         }
         for (n, v) in [
@@ -336,29 +339,47 @@ impl HandSpec {
             ));
         }
         if !(f.contact_latitude.abs() < 60.0) {
-            return Err(format!("finger.contact_latitude must be within ±60 degrees, got {}", f.contact_latitude));
+            return Err(format!(
+                "finger.contact_latitude must be within ±60 degrees, got {}",
+                f.contact_latitude
+            ));
         }
         if 2.0 * f.joint_radius > f.lengths.iter().cloned().fold(f64::INFINITY, f64::min) {
             return Err("finger.joint_radius is too large for the shortest phalanx".into());
         }
         for (name, c) in [("joints", &self.joints), ("pads", &self.pads)] {
             pos(&format!("{name}.normal_stiffness"), c.normal_stiffness)?;
-            pos(&format!("{name}.tangential_stiffness"), c.tangential_stiffness)?;
-            pos(&format!("{name}.rotational_stiffness"), c.rotational_stiffness)?;
+            pos(
+                &format!("{name}.tangential_stiffness"),
+                c.tangential_stiffness,
+            )?;
+            pos(
+                &format!("{name}.rotational_stiffness"),
+                c.rotational_stiffness,
+            )?;
             pos(&format!("{name}.mu"), c.mu)?;
             pos(&format!("{name}.f_max"), c.f_max)?;
             if !(c.damping_ratio.is_finite() && c.damping_ratio >= 0.0) {
-                return Err(format!("{name}.damping_ratio must be ≥ 0, got {}", c.damping_ratio));
+                return Err(format!(
+                    "{name}.damping_ratio must be ≥ 0, got {}",
+                    c.damping_ratio
+                ));
             }
             if !(c.f_min.is_finite() && c.f_min >= 0.0 && c.f_min < c.f_max) {
-                return Err(format!("{name}.f_min must be in [0, f_max), got {}", c.f_min));
+                return Err(format!(
+                    "{name}.f_min must be in [0, f_max), got {}",
+                    c.f_min
+                ));
             }
             if !(c.torsion.is_finite() && c.torsion >= 0.0) {
                 return Err(format!("{name}.torsion must be ≥ 0, got {}", c.torsion));
             }
         }
         pos("tendons.stiffness", self.tendons.stiffness)?;
-        if !(self.tendons.t_min.is_finite() && self.tendons.t_min >= 0.0 && self.tendons.t_min < self.tendons.t_max) {
+        if !(self.tendons.t_min.is_finite()
+            && self.tendons.t_min >= 0.0
+            && self.tendons.t_min < self.tendons.t_max)
+        {
             return Err("tendons: need 0 ≤ t_min < t_max".into());
         }
         let c = &self.control;
@@ -367,13 +388,19 @@ impl HandSpec {
         pos("control.kv", c.kv)?;
         pos("control.kappa", c.kappa)?;
         if c.substeps == 0 || c.substeps > 1000 {
-            return Err(format!("control.substeps must be 1 to 1000, got {}", c.substeps));
+            return Err(format!(
+                "control.substeps must be 1 to 1000, got {}",
+                c.substeps
+            ));
         }
         if c.max_iterations == 0 {
             return Err("control.max_iterations must be at least 1".into());
         }
         pos("trajectory.period", self.trajectory.period)?;
-        for (n, v) in [("trajectory.semi_x", self.trajectory.semi_x), ("trajectory.semi_z", self.trajectory.semi_z)] {
+        for (n, v) in [
+            ("trajectory.semi_x", self.trajectory.semi_x),
+            ("trajectory.semi_z", self.trajectory.semi_z),
+        ] {
             if !(v.is_finite() && v.abs() < 0.05) {
                 return Err(format!("{n} must be finite and below 0.05 m, got {v}"));
             }
@@ -387,10 +414,22 @@ impl HandSpec {
 
 /// Rolls a contact from `c` by integrating Montana's equations (14) with the constant rolling
 /// velocity `omega` (in {C_i}) for unit time (RK4, 200 steps).
-fn roll(si: &PlacedSurface, sk: &PlacedSurface, mut c: ContactCoords, omega: Vector2<f64>) -> ContactCoords {
+fn roll(
+    si: &PlacedSurface,
+    sk: &PlacedSurface,
+    mut c: ContactCoords,
+    omega: Vector2<f64>,
+) -> ContactCoords {
     let steps = 200;
     let h = 1.0 / steps as f64;
-    let f = |c: &ContactCoords| montana::rates(&si.surface.local(c.alpha_i), &sk.surface.local(c.alpha_k), c.psi, omega);
+    let f = |c: &ContactCoords| {
+        montana::rates(
+            &si.surface.local(c.alpha_i),
+            &sk.surface.local(c.alpha_k),
+            c.psi,
+            omega,
+        )
+    };
     let add = |c: &ContactCoords, r: &montana::CoordRates, s: f64| ContactCoords {
         alpha_i: c.alpha_i + r.alpha_i * s,
         alpha_k: c.alpha_k + r.alpha_k * s,
@@ -402,8 +441,10 @@ fn roll(si: &PlacedSurface, sk: &PlacedSurface, mut c: ContactCoords, omega: Vec
         let k3 = f(&add(&c, &k2, h / 2.0));
         let k4 = f(&add(&c, &k3, h));
         c = ContactCoords {
-            alpha_i: c.alpha_i + (k1.alpha_i + 2.0 * k2.alpha_i + 2.0 * k3.alpha_i + k4.alpha_i) * h / 6.0,
-            alpha_k: c.alpha_k + (k1.alpha_k + 2.0 * k2.alpha_k + 2.0 * k3.alpha_k + k4.alpha_k) * h / 6.0,
+            alpha_i: c.alpha_i
+                + (k1.alpha_i + 2.0 * k2.alpha_i + 2.0 * k3.alpha_i + k4.alpha_i) * h / 6.0,
+            alpha_k: c.alpha_k
+                + (k1.alpha_k + 2.0 * k2.alpha_k + 2.0 * k3.alpha_k + k4.alpha_k) * h / 6.0,
             psi: c.psi + (k1.psi + 2.0 * k2.psi + 2.0 * k3.psi + k4.psi) * h / 6.0,
         };
     }
@@ -421,8 +462,13 @@ impl Hand {
         let f = &spec.finger;
         let (ex, ey, ez) = (Vector3::x(), Vector3::y(), Vector3::z());
         let [l1, l2, l3] = f.lengths;
-        let saddle = Surface::Hyperboloid { a: f.saddle_a, c: f.saddle_c };
-        let cyl = Surface::Cylinder { radius: f.joint_radius };
+        let saddle = Surface::Hyperboloid {
+            a: f.saddle_a,
+            c: f.saddle_c,
+        };
+        let cyl = Surface::Cylinder {
+            radius: f.joint_radius,
+        };
         let (a, rj, rp) = (f.saddle_a, f.joint_radius, f.pad_radius);
         // Surfaces in the finger frame {F} (base at the origin, x towards the palm axis, z up) and
         // in the phalanx frames (barycentre, z along the phalanx, x palmar).
@@ -438,12 +484,20 @@ impl Hand {
             (distal_cyl(l2), proximal_cyl(l3), std::f64::consts::PI),
         ];
         // Roll the straight finger into its flexion.
-        let mut coords = [ContactCoords { alpha_i: Vector2::zeros(), alpha_k: Vector2::zeros(), psi: 0.0 }; 3];
+        let mut coords = [ContactCoords {
+            alpha_i: Vector2::zeros(),
+            alpha_k: Vector2::zeros(),
+            psi: 0.0,
+        }; 3];
         let mut local = [Isometry3::identity(); 3];
         let mut prev = Isometry3::identity();
         for j in 0..3 {
             let (si, sk, psi) = surfaces[j];
-            let c0 = ContactCoords { alpha_i: Vector2::zeros(), alpha_k: Vector2::zeros(), psi };
+            let c0 = ContactCoords {
+                alpha_i: Vector2::zeros(),
+                alpha_k: Vector2::zeros(),
+                psi,
+            };
             coords[j] = roll(&si, &sk, c0, Vector2::new(0.0, f.flexion[j].to_radians()));
             local[j] = place_k(&prev, &si, &sk, &coords[j]);
             prev = local[j];
@@ -460,7 +514,14 @@ impl Hand {
         }
         let object_z = pad_in_f.z - reach * lat.sin();
         let object_pose = Isometry3::translation(0.0, 0.0, object_z);
-        let object_surface = placed(Surface::Sphere { radius: spec.object.radius }, ex, ez, Vector3::zeros());
+        let object_surface = placed(
+            Surface::Sphere {
+                radius: spec.object.radius,
+            },
+            ex,
+            ez,
+            Vector3::zeros(),
+        );
 
         let mut bodies = Vec::new();
         let mut initial = Vec::new();
@@ -471,7 +532,10 @@ impl Hand {
         for fi in 0..f.count {
             let phi = 2.0 * std::f64::consts::PI * fi as f64 / f.count as f64;
             let xf = -Vector3::new(phi.cos(), phi.sin(), 0.0);
-            let frame = iso(Matrix3::from_columns(&[xf, ez.cross(&xf), ez]), -base_radius * xf);
+            let frame = iso(
+                Matrix3::from_columns(&[xf, ez.cross(&xf), ez]),
+                -base_radius * xf,
+            );
             for j in 0..3 {
                 let (m, l, r) = (f.masses[j], f.lengths[j], f.radius);
                 bodies.push(BodyModel {
@@ -488,11 +552,18 @@ impl Hand {
                 initial.push(frame * local[j]);
             }
             let b = 3 * fi;
-            let kinds = [ConnectionKind::Saddle, ConnectionKind::Line, ConnectionKind::Line];
+            let kinds = [
+                ConnectionKind::Saddle,
+                ConnectionKind::Line,
+                ConnectionKind::Line,
+            ];
             for j in 0..3 {
                 let (si, sk, _) = surfaces[j];
                 let surf_i = if j == 0 {
-                    PlacedSurface { surface: si.surface, pose: frame * si.pose }
+                    PlacedSurface {
+                        surface: si.surface,
+                        pose: frame * si.pose,
+                    }
                 } else {
                     si
                 };
@@ -512,8 +583,12 @@ impl Hand {
             let pad_world = initial[b + 2] * nalgebra::Point3::from(pad_centre);
             let dir = (pad_world.coords - object_pose.translation.vector).normalize();
             let pc = object_pose.translation.vector + spec.object.radius * dir;
-            let in_pad = pad.pose.inverse_transform_point(&initial[b + 2].inverse_transform_point(&pc.into()));
-            let in_obj = object_surface.pose.inverse_transform_point(&object_pose.inverse_transform_point(&pc.into()));
+            let in_pad = pad
+                .pose
+                .inverse_transform_point(&initial[b + 2].inverse_transform_point(&pc.into()));
+            let in_obj = object_surface
+                .pose
+                .inverse_transform_point(&object_pose.inverse_transform_point(&pc.into()));
             let alpha_i = pad.surface.coordinates_of(in_pad.coords);
             let alpha_k = object_surface.surface.coordinates_of(in_obj.coords);
             let (fi_rot, _, _) = pad.frame_in_body(alpha_i);
@@ -528,19 +603,39 @@ impl Hand {
                 surf_i: pad,
                 surf_k: object_surface,
                 params: spec.pads.clone(),
-                coords0: ContactCoords { alpha_i, alpha_k, psi: psi_between(&wi, &wk) },
+                coords0: ContactCoords {
+                    alpha_i,
+                    alpha_k,
+                    psi: psi_between(&wi, &wk),
+                },
                 width: 0.0,
             });
             // Tendons: palm sheath below the saddle, then sheaths near the ends of each phalanx.
-            let palm_point = |side: Vector3<f64>| -> Vector3<f64> { frame * nalgebra::Point3::from(0.009 * side - 0.010 * ez) }.coords;
-            let near = |j: usize, side: Vector3<f64>, distal: bool| -> (Option<usize>, Vector3<f64>) {
-                let l = f.lengths[j];
-                let z = if distal { l / 2.0 - 0.004 } else { -l / 2.0 + 0.004 };
-                (Some(b + j), d * side + z * ez)
+            let palm_point = |side: Vector3<f64>| -> Vector3<f64> {
+                (frame * nalgebra::Point3::from(0.009 * side - 0.010 * ez)).coords
             };
-            for (t, (side, last)) in [(ex, 2), (-ex, 2), (ex, 1), (-ex, 1), (ex, 0), (-ex, 0), (ey, 0), (-ey, 0)]
-                .into_iter()
-                .enumerate()
+            let near =
+                |j: usize, side: Vector3<f64>, distal: bool| -> (Option<usize>, Vector3<f64>) {
+                    let l = f.lengths[j];
+                    let z = if distal {
+                        l / 2.0 - 0.004
+                    } else {
+                        -l / 2.0 + 0.004
+                    };
+                    (Some(b + j), d * side + z * ez)
+                };
+            for (t, (side, last)) in [
+                (ex, 2),
+                (-ex, 2),
+                (ex, 1),
+                (-ex, 1),
+                (ex, 0),
+                (-ex, 0),
+                (ey, 0),
+                (-ey, 0),
+            ]
+            .into_iter()
+            .enumerate()
             {
                 let mut points = vec![(None, palm_point(side))];
                 for j in 0..=last {
@@ -549,7 +644,10 @@ impl Hand {
                         points.push(near(j, side, true));
                     }
                 }
-                tendons.push(TendonRoute { name: format!("finger{}/tendon{}", fi + 1, t + 1), points });
+                tendons.push(TendonRoute {
+                    name: format!("finger{}/tendon{}", fi + 1, t + 1),
+                    points,
+                });
             }
         }
         let (m, r) = (spec.object.mass, spec.object.radius);
@@ -561,7 +659,14 @@ impl Hand {
             length: 0.0,
         });
         initial.push(object_pose);
-        Ok(Hand { spec: spec.clone(), bodies, object: n_obj, connections, tendons, initial })
+        Ok(Hand {
+            spec: spec.clone(),
+            bodies,
+            object: n_obj,
+            connections,
+            tendons,
+            initial,
+        })
     }
 }
 
@@ -579,7 +684,11 @@ mod tests {
             let gi = c.body_i.map_or(Isometry3::identity(), |i| hand.initial[i]);
             let gk = place_k(&gi, &c.surf_i, &c.surf_k, &c.coords0);
             let actual = hand.initial[c.body_k];
-            assert!((gk.translation.vector - actual.translation.vector).norm() < 1e-9, "{}", c.name);
+            assert!(
+                (gk.translation.vector - actual.translation.vector).norm() < 1e-9,
+                "{}",
+                c.name
+            );
             assert!(gk.rotation.angle_to(&actual.rotation) < 1e-7, "{}", c.name);
         }
         // The object sits inside the three fingers, above the palm.
@@ -589,10 +698,14 @@ mod tests {
 
     #[test]
     fn bad_files_are_named() {
-        let err = HandSpec::from_toml("gravity = 3", "h.toml").unwrap_err().to_string();
+        let err = HandSpec::from_toml("gravity = 3", "h.toml")
+            .unwrap_err()
+            .to_string();
         assert!(err.starts_with("h.toml"), "{err}");
         let text = DEFAULT_HAND.replace("saddle_c = 0.010", "saddle_c = 0.005");
-        let err = HandSpec::from_toml(&text, "h.toml").unwrap_err().to_string();
+        let err = HandSpec::from_toml(&text, "h.toml")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("saddle_c"), "{err}");
     }
 }

@@ -50,8 +50,11 @@ fn frame_transform_schema() -> String {
 
 fn scene_update_schema() -> String {
     let color = r#"{"type":"object","properties":{"r":{"type":"number"},"g":{"type":"number"},"b":{"type":"number"},"a":{"type":"number"}}}"#;
-    let pose = format!(r#"{{"type":"object","properties":{{"position":{VEC3},"orientation":{QUAT}}}}}"#);
-    let prim = format!(r#"{{"type":"object","properties":{{"pose":{pose},"size":{VEC3},"color":{color}}}}}"#);
+    let pose =
+        format!(r#"{{"type":"object","properties":{{"position":{VEC3},"orientation":{QUAT}}}}}"#);
+    let prim = format!(
+        r#"{{"type":"object","properties":{{"pose":{pose},"size":{VEC3},"color":{color}}}}}"#
+    );
     let cyl = format!(
         r#"{{"type":"object","properties":{{"pose":{pose},"size":{VEC3},"bottom_scale":{{"type":"number"}},"top_scale":{{"type":"number"}},"color":{color}}}}}"#
     );
@@ -107,7 +110,16 @@ fn scene(res: &SimResult, t: f64) -> Value {
     for (j, b) in hand.bodies.iter().enumerate() {
         let fid = frame_id(&b.name);
         if j == hand.object {
-            entities.push(entity(fid, b.name.clone(), vec![sphere(nalgebra::Vector3::zeros(), 2.0 * b.radius, [0.9, 0.5, 0.1, 0.9])], vec![]));
+            entities.push(entity(
+                fid,
+                b.name.clone(),
+                vec![sphere(
+                    nalgebra::Vector3::zeros(),
+                    2.0 * b.radius,
+                    [0.9, 0.5, 0.1, 0.9],
+                )],
+                vec![],
+            ));
             continue;
         }
         let cyl = json!({"pose": ident, "size": {"x": 2.0 * b.radius, "y": 2.0 * b.radius, "z": b.length},
@@ -116,7 +128,11 @@ fn scene(res: &SimResult, t: f64) -> Value {
         if j % 3 == 2 {
             let pad = &hand.connections[4 * (j / 3) + 3].surf_i;
             if let super::surface::Surface::Sphere { radius } = pad.surface {
-                spheres.push(sphere(pad.pose.translation.vector, 2.0 * radius, [0.9, 0.3, 0.3, 1.0]));
+                spheres.push(sphere(
+                    pad.pose.translation.vector,
+                    2.0 * radius,
+                    [0.9, 0.3, 0.3, 1.0],
+                ));
             }
         }
         entities.push(entity(fid, b.name.clone(), spheres, vec![cyl]));
@@ -143,9 +159,16 @@ impl Out {
     fn put(&mut self, ch: u16, t: f64, v: &Value) -> Result<()> {
         let s = self.seq.entry(ch).or_insert(0);
         *s += 1;
-        let header = MessageHeader { channel_id: ch, sequence: *s, log_time: nanos(t), publish_time: nanos(t) };
+        let header = MessageHeader {
+            channel_id: ch,
+            sequence: *s,
+            log_time: nanos(t),
+            publish_time: nanos(t),
+        };
         let bytes = serde_json::to_vec(v).map_err(|e| TendonError::Solver(e.to_string()))?;
-        self.w.write_to_known_channel(&header, &bytes).map_err(mcap_err)
+        self.w
+            .write_to_known_channel(&header, &bytes)
+            .map_err(mcap_err)
     }
 }
 
@@ -158,24 +181,50 @@ pub fn mcap_bytes(res: &SimResult, opts: &LogOptions) -> Result<Vec<u8>> {
     let viz = opts.viz_every.max(1);
     let mut w = mcap::Writer::new(Cursor::new(Vec::new())).map_err(mcap_err)?;
     let none = BTreeMap::new();
-    let mut channel = |w: &mut mcap::Writer<Cursor<Vec<u8>>>, schema: &str, text: String, topic: &str| -> Result<u16> {
-        let id = w.add_schema(schema, "jsonschema", text.as_bytes()).map_err(mcap_err)?;
+    let channel = |w: &mut mcap::Writer<Cursor<Vec<u8>>>,
+                   schema: &str,
+                   text: String,
+                   topic: &str|
+     -> Result<u16> {
+        let id = w
+            .add_schema(schema, "jsonschema", text.as_bytes())
+            .map_err(mcap_err)?;
         w.add_channel(id, topic, "json", &none).map_err(mcap_err)
     };
-    let tf = channel(&mut w, "foxglove.FrameTransform", frame_transform_schema(), "/tf")?;
-    let sc = channel(&mut w, "foxglove.SceneUpdate", scene_update_schema(), "/scene")?;
-    let oref = channel(&mut w, "tendon.ObjectPose", pose_schema("tendon.ObjectPose", ""), "/object/reference")?;
+    let tf = channel(
+        &mut w,
+        "foxglove.FrameTransform",
+        frame_transform_schema(),
+        "/tf",
+    )?;
+    let sc = channel(
+        &mut w,
+        "foxglove.SceneUpdate",
+        scene_update_schema(),
+        "/scene",
+    )?;
+    let oref = channel(
+        &mut w,
+        "tendon.ObjectPose",
+        pose_schema("tendon.ObjectPose", ""),
+        "/object/reference",
+    )?;
     let oact = channel(
         &mut w,
         "tendon.ObjectState",
-        pose_schema("tendon.ObjectState", &format!(r#","velocity":{VEC3},"angular_velocity":{VEC3}"#)),
+        pose_schema(
+            "tendon.ObjectState",
+            &format!(r#","velocity":{VEC3},"angular_velocity":{VEC3}"#),
+        ),
         "/object/actual",
     )?;
     let arr = r#"{"type":"array","items":{"type":"number"}}"#;
     let ten = channel(
         &mut w,
         "tendon.Tensions",
-        format!(r#"{{"title":"tendon.Tensions","type":"object","properties":{{"timestamp":{TIME},"tensions":{arr},"actual":{arr}}}}}"#),
+        format!(
+            r#"{{"title":"tendon.Tensions","type":"object","properties":{{"timestamp":{TIME},"tensions":{arr},"actual":{arr}}}}}"#
+        ),
         "/tendons",
     )?;
     let con = channel(
@@ -194,7 +243,10 @@ pub fn mcap_bytes(res: &SimResult, opts: &LogOptions) -> Result<Vec<u8>> {
         ),
         "/optimizer",
     )?;
-    let mut out = Out { w, seq: BTreeMap::new() };
+    let mut out = Out {
+        w,
+        seq: BTreeMap::new(),
+    };
     let hand = &res.hand;
     let names: Vec<String> = hand.bodies.iter().map(|b| frame_id(&b.name)).collect();
     let mut next_scene = 0.0;
@@ -225,7 +277,11 @@ pub fn mcap_bytes(res: &SimResult, opts: &LogOptions) -> Result<Vec<u8>> {
             &json!({"timestamp": stamp(r.t), "position": v3(&r.position), "orientation": quat(&r.orientation),
                     "velocity": v3(&r.velocity), "angular_velocity": v3(&r.angular_velocity)}),
         )?;
-        out.put(ten, r.t, &json!({"timestamp": stamp(r.t), "tensions": r.tensions, "actual": r.actual_tensions}))?;
+        out.put(
+            ten,
+            r.t,
+            &json!({"timestamp": stamp(r.t), "tensions": r.tensions, "actual": r.actual_tensions}),
+        )?;
         let contacts: Vec<Value> = hand
             .connections
             .iter()
@@ -238,7 +294,11 @@ pub fn mcap_bytes(res: &SimResult, opts: &LogOptions) -> Result<Vec<u8>> {
                        "sigma": r.sigma[ci], "world_force": [f.x, f.y, f.z], "world_moment": [mo.x, mo.y, mo.z]})
             })
             .collect();
-        out.put(con, r.t, &json!({"timestamp": stamp(r.t), "contacts": contacts}))?;
+        out.put(
+            con,
+            r.t,
+            &json!({"timestamp": stamp(r.t), "contacts": contacts}),
+        )?;
         out.put(
             opt,
             r.t,

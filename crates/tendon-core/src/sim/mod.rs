@@ -34,4 +34,4 @@ pub mod trajectory;
 
 pub use hand::{DEFAULT_HAND, Hand, HandSpec};
 pub use log::{LogOptions, mcap_bytes};
-pub use run::{SimOptions, SimResult, Summary, simulate};
+pub use run::{SimOptions, SimResult, Summary, simulate, simulate_with_progress};

@@ -19,9 +19,7 @@
 //! line-contact model guarantees by rolling about the cylinder axis only.
 
 use super::surface::{LocalGeometry, PlacedSurface};
-use nalgebra::{
-    Isometry3, Matrix2, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector2, Vector3,
-};
+use nalgebra::{Isometry3, Matrix2, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector2};
 
 /// Gauss coordinates of one contact: α_i on body i, α_k on body k, and the angle ψ.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -119,6 +117,7 @@ pub fn place_k(
 mod tests {
     use super::super::surface::Surface;
     use super::*;
+    use nalgebra::Vector3;
 
     fn placed(surface: Surface, columns: [Vector3<f64>; 3]) -> PlacedSurface {
         let r = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&columns));

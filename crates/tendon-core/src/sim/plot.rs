@@ -13,7 +13,9 @@ struct Series {
     dashed: bool,
 }
 
-const COLORS: [&str; 8] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"];
+const COLORS: [&str; 8] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
+];
 
 fn nice_range(lo: f64, hi: f64) -> (f64, f64) {
     if !(lo.is_finite() && hi.is_finite()) {
@@ -27,10 +29,21 @@ fn nice_range(lo: f64, hi: f64) -> (f64, f64) {
 }
 
 /// A line plot as an SVG document.
-fn line_plot(title: &str, xlabel: &str, ylabel: &str, series: &[Series], equal_axes: bool) -> String {
+fn line_plot(
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+    series: &[Series],
+    equal_axes: bool,
+) -> String {
     let (w, h, ml, mr, mt, mb) = (640.0, 420.0, 70.0, 150.0, 40.0, 50.0);
     let pts = series.iter().flat_map(|s| s.points.iter());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for &(x, y) in pts {
         x0 = x0.min(x);
         x1 = x1.max(x);
@@ -43,7 +56,12 @@ fn line_plot(title: &str, xlabel: &str, ylabel: &str, series: &[Series], equal_a
     if equal_axes {
         let s = ((x1 - x0) / pw).max((y1 - y0) / ph);
         let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
-        (x0, x1, y0, y1) = (cx - s * pw / 2.0, cx + s * pw / 2.0, cy - s * ph / 2.0, cy + s * ph / 2.0);
+        (x0, x1, y0, y1) = (
+            cx - s * pw / 2.0,
+            cx + s * pw / 2.0,
+            cy - s * ph / 2.0,
+            cy + s * ph / 2.0,
+        );
     }
     let sx = |x: f64| ml + (x - x0) / (x1 - x0) * pw;
     let sy = |y: f64| mt + ph - (y - y0) / (y1 - y0) * ph;
@@ -54,7 +72,10 @@ fn line_plot(title: &str, xlabel: &str, ylabel: &str, series: &[Series], equal_a
         ml + pw / 2.0
     );
     for i in 0..=5 {
-        let (fx, fy) = (x0 + (x1 - x0) * i as f64 / 5.0, y0 + (y1 - y0) * i as f64 / 5.0);
+        let (fx, fy) = (
+            x0 + (x1 - x0) * i as f64 / 5.0,
+            y0 + (y1 - y0) * i as f64 / 5.0,
+        );
         let _ = write!(
             s,
             r##"<line x1="{0:.1}" y1="{1}" x2="{0:.1}" y2="{2}" stroke="#ddd"/><text x="{0:.1}" y="{3}" text-anchor="middle">{4:.4}</text><line x1="{5}" y1="{6:.1}" x2="{7}" y2="{6:.1}" stroke="#ddd"/><text x="{8}" y="{9:.1}" text-anchor="end">{10:.4}</text>"##,
@@ -82,10 +103,24 @@ fn line_plot(title: &str, xlabel: &str, ylabel: &str, series: &[Series], equal_a
     for (n, se) in series.iter().enumerate() {
         let mut d = String::new();
         for (i, &(x, y)) in se.points.iter().enumerate() {
-            let _ = write!(d, "{}{:.2},{:.2}", if i == 0 { "M" } else { " L" }, sx(x), sy(y));
+            let _ = write!(
+                d,
+                "{}{:.2},{:.2}",
+                if i == 0 { "M" } else { " L" },
+                sx(x),
+                sy(y)
+            );
         }
-        let dash = if se.dashed { r#" stroke-dasharray="6,4""# } else { "" };
-        let _ = write!(s, r#"<path d="{d}" fill="none" stroke="{}" stroke-width="1.5"{dash}/>"#, se.color);
+        let dash = if se.dashed {
+            r#" stroke-dasharray="6,4""#
+        } else {
+            ""
+        };
+        let _ = write!(
+            s,
+            r#"<path d="{d}" fill="none" stroke="{}" stroke-width="1.5"{dash}/>"#,
+            se.color
+        );
         let ly = mt + 14.0 + 18.0 * n as f64;
         let _ = write!(
             s,
@@ -111,8 +146,18 @@ pub fn plots(res: &SimResult) -> Vec<(&'static str, String)> {
         "x [m]",
         "z [m]",
         &[
-            Series { label: "reference".into(), color: COLORS[0], points: r.iter().map(|s| (s.reference.x, s.reference.z)).collect(), dashed: true },
-            Series { label: "actual".into(), color: COLORS[1], points: r.iter().map(|s| (s.position.x, s.position.z)).collect(), dashed: false },
+            Series {
+                label: "reference".into(),
+                color: COLORS[0],
+                points: r.iter().map(|s| (s.reference.x, s.reference.z)).collect(),
+                dashed: true,
+            },
+            Series {
+                label: "actual".into(),
+                color: COLORS[1],
+                points: r.iter().map(|s| (s.position.x, s.position.z)).collect(),
+                dashed: false,
+            },
         ],
         true,
     );
@@ -120,7 +165,15 @@ pub fn plots(res: &SimResult) -> Vec<(&'static str, String)> {
         "Tracking error of the object barycentre",
         "t [s]",
         "error [mm]",
-        &[Series { label: "|p - p_ref|".into(), color: COLORS[1], points: r.iter().map(|s| (s.t, 1e3 * (s.position - s.reference).norm())).collect(), dashed: false }],
+        &[Series {
+            label: "|p - p_ref|".into(),
+            color: COLORS[1],
+            points: r
+                .iter()
+                .map(|s| (s.t, 1e3 * (s.position - s.reference).norm()))
+                .collect(),
+            dashed: false,
+        }],
         false,
     );
     let last = 8 * (hand.spec.finger.count - 1);
@@ -136,8 +189,20 @@ pub fn plots(res: &SimResult) -> Vec<(&'static str, String)> {
             })
             .collect()
     };
-    let flex = line_plot(&format!("Tendon tensions, finger {fnum}: 1 and 3 (Fig. 5)"), "t [s]", "tension [N]", &tension_series(&[0, 2]), false);
-    let anta = line_plot(&format!("Tendon tensions, finger {fnum}: 2, 4-8 (Fig. 6)"), "t [s]", "tension [N]", &tension_series(&[1, 3, 4, 5, 6, 7]), false);
+    let flex = line_plot(
+        &format!("Tendon tensions, finger {fnum}: 1 and 3 (Fig. 5)"),
+        "t [s]",
+        "tension [N]",
+        &tension_series(&[0, 2]),
+        false,
+    );
+    let anta = line_plot(
+        &format!("Tendon tensions, finger {fnum}: 2, 4-8 (Fig. 6)"),
+        "t [s]",
+        "tension [N]",
+        &tension_series(&[1, 3, 4, 5, 6, 7]),
+        false,
+    );
     let forces: Vec<Series> = hand
         .connections
         .iter()
@@ -147,11 +212,20 @@ pub fn plots(res: &SimResult) -> Vec<(&'static str, String)> {
         .map(|(n, (ci, c))| Series {
             label: c.name.rsplit('/').next().unwrap_or("").to_string(),
             color: COLORS[n % COLORS.len()],
-            points: r.iter().map(|s| (s.t, s.forces[res.offsets[ci] + 2])).collect(),
+            points: r
+                .iter()
+                .map(|s| (s.t, s.forces[res.offsets[ci] + 2]))
+                .collect(),
             dashed: false,
         })
         .collect();
-    let cf = line_plot(&format!("Normal contact forces, finger {fnum}"), "t [s]", "force [N]", &forces, false);
+    let cf = line_plot(
+        &format!("Normal contact forces, finger {fnum}"),
+        "t [s]",
+        "force [N]",
+        &forces,
+        false,
+    );
     vec![
         ("trajectory.svg", traj),
         ("tracking_error.svg", err),

@@ -2,8 +2,11 @@
 //! θ̇^r = B(t) θ̇_o^r: with A = Gᵀ the rigid-contact constraint Jacobian (the transpose of the
 //! contact part of Ḡ in the same coordinates), the rows of finger f involve only its three
 //! phalanges and the object, A_f θ̇_f + A_o θ̇_o = 0 with A_f square (18 × 18: 4 + 5 + 5 + 4
-//! constraints on 3 free bodies), so B stacks −A_f⁻¹ A_o per finger and the identity for the
-//! object. The reference is integrated at the control rate with a closed-loop correction
+//! constraints on 3 free bodies) but of rank 17: with the object held, the three flexion axes and
+//! the pad's rolling axis about the finger's lateral direction form a planar four-bar, one
+//! self-motion per finger. B stacks the kinetic-energy-weighted least-norm solution
+//! −M_f^(-1/2) (A_f M_f^(-1/2))⁺ A_o per finger (SVD, relative tolerance 1e-9) and the identity
+//! for the object. The reference is integrated at the control rate with a closed-loop correction
 //! (−λ times the constraint residual, λ = 0.2/h) that keeps it on the contact manifold, the
 //! contact coordinates rolled by Montana's equations (14); θ̈^r by central differences.
 
@@ -12,7 +15,7 @@ use super::rigid::BodyState;
 use super::system::System;
 use super::trajectory::Ellipse;
 use crate::error::{Result, TendonError};
-use nalgebra::{DMatrix, DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 
 /// Reference states (poses and twists) and accelerations at every control step.
 #[derive(Debug, Clone, PartialEq)]
@@ -59,7 +62,10 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
         sys.gbar(&st, &geoms, &mut g);
         for f in 0..nf {
             let conns = 4 * f..4 * f + 4;
-            let (c0, c1) = (sys.offsets[4 * f], sys.offsets[4 * f + 3] + hand.connections[4 * f + 3].kind.components());
+            let (c0, c1) = (
+                sys.offsets[4 * f],
+                sys.offsets[4 * f + 3] + hand.connections[4 * f + 3].kind.components(),
+            );
             let m = c1 - c0;
             res.clear();
             for c in conns {
@@ -67,6 +73,7 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
             }
             max_residual = res.iter().fold(max_residual, |a, r| a.max(r.abs()));
             let mut af = DMatrix::zeros(m, 18);
+            let mut scales = [(0.0, Matrix3::zeros()); 3];
             let mut rhs = DVector::zeros(m);
             let vo = [s.v.x, s.v.y, s.v.z, 0.0, 0.0, 0.0];
             for row in 0..m {
@@ -78,13 +85,44 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                 let ao: f64 = (0..6).map(|a| g[(6 * obj + a, c0 + row)] * vo[a]).sum();
                 rhs[row] = -ao - lambda * res[row];
             }
-            let x = af.lu().solve(&rhs).ok_or_else(|| {
+            // Kinetic-energy-weighted least-norm solution: with the object held, each finger keeps
+            // one self-motion (its flexion axes and the pad's rolling axis form a planar four-bar).
+            for b in 0..3 {
+                let body = &hand.bodies[3 * f + b];
+                let rot = st.bodies[3 * f + b].rotation();
+                for a in 0..3 {
+                    let col = 6 * b + a;
+                    let s_lin = 1.0 / body.mass.sqrt();
+                    for row in 0..m {
+                        af[(row, col)] *= s_lin;
+                    }
+                }
+                // Angular columns: multiply by I_w^(-1/2) (world inertia).
+                let inv_sqrt = rot
+                    * Matrix3::from_diagonal(&body.inertia.map(|v| 1.0 / v.sqrt()))
+                    * rot.transpose();
+                let block = af.view((0, 6 * b + 3), (m, 3)) * inv_sqrt;
+                af.view_mut((0, 6 * b + 3), (m, 3)).copy_from(&block);
+                scales[b] = (1.0 / body.mass.sqrt(), inv_sqrt);
+            }
+            let svd = af.svd(true, true);
+            let tol = 1e-9 * svd.singular_values.max();
+            let z = svd.solve(&rhs, tol).map_err(|e| {
                 TendonError::Infeasible(format!(
-                    "finger {} is singular at t = {:.3} s: the differential inverse kinematics (33) has no solution",
+                    "finger {}: the differential inverse kinematics (33) failed at t = {:.3} s: {e}",
                     f + 1,
                     k as f64 * dt
                 ))
             })?;
+            let mut x = DVector::zeros(18);
+            for b in 0..3 {
+                let (sl, ref ia) = scales[b];
+                for a in 0..3 {
+                    x[6 * b + a] = sl * z[6 * b + a];
+                }
+                let w = ia * Vector3::new(z[6 * b + 3], z[6 * b + 4], z[6 * b + 5]);
+                x.fixed_rows_mut::<3>(6 * b + 3).copy_from(&w);
+            }
             for b in 0..3 {
                 let body = &mut st.bodies[3 * f + b];
                 body.v = Vector3::new(x[6 * b], x[6 * b + 1], x[6 * b + 2]);
@@ -94,7 +132,12 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
         states.push(st.bodies.clone());
         // Roll the contacts and move the phalanges over one period.
         sys.geometries(&st, &mut geoms);
-        for ((c, gm), co) in hand.connections.iter().zip(&geoms).zip(st.coords.iter_mut()) {
+        for ((c, gm), co) in hand
+            .connections
+            .iter()
+            .zip(&geoms)
+            .zip(st.coords.iter_mut())
+        {
             contact::advance(c.kind, gm, co, dt);
         }
         for b in st.bodies.iter_mut().take(3 * nf) {
@@ -121,5 +164,37 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                 .collect()
         })
         .collect();
-    Ok(Reference { dt, states, acc, max_residual })
+    Ok(Reference {
+        dt,
+        states,
+        acc,
+        max_residual,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::hand::Hand;
+
+    #[test]
+    fn reference_stays_on_the_contact_manifold() {
+        let hand = Hand::default_hand();
+        let sys = System::new(hand.clone());
+        let st = sys.initial_state();
+        let traj = Ellipse {
+            spec: hand.spec.trajectory.clone(),
+            start: st.bodies[hand.object].position(),
+        };
+        let r = build(&sys, &traj, 300, 1e-3).unwrap();
+        eprintln!("max residual {:e}", r.max_residual);
+        for k in [0, 1, 2, 5, 50, 299] {
+            eprintln!(
+                "k {k} v {:?} w {:?}",
+                r.states[k][2].v.as_slice(),
+                r.states[k][2].w.as_slice()
+            );
+        }
+        assert!(r.max_residual < 1e-5, "{}", r.max_residual);
+    }
 }

@@ -28,7 +28,11 @@ pub struct BodyState {
 impl BodyState {
     /// At rest at `pose`.
     pub fn at_rest(pose: Isometry3<f64>) -> Self {
-        BodyState { pose, v: Vector3::zeros(), w: Vector3::zeros() }
+        BodyState {
+            pose,
+            v: Vector3::zeros(),
+            w: Vector3::zeros(),
+        }
     }
 
     /// Barycentre position.
@@ -45,6 +49,19 @@ impl BodyState {
     pub fn point_velocity(&self, p: &Vector3<f64>) -> Vector3<f64> {
         self.v + self.w.cross(&(p - self.position()))
     }
+}
+
+/// Rotation vector (axis · angle, angle in [0, π]) of a rotation matrix; robust near the
+/// identity, where it tends to the vector of the skew-symmetric part.
+pub fn rotation_vector(m: &Matrix3<f64>) -> Vector3<f64> {
+    let q = UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(*m));
+    let (w, v) = (q.w, q.imag());
+    let s = v.norm();
+    let sign = if w < 0.0 { -1.0 } else { 1.0 };
+    if s < 1e-12 {
+        return 2.0 * sign * v;
+    }
+    2.0 * s.atan2(w.abs()) * sign * v / s
 }
 
 /// World inertia `R I_B Rᵀ` of a body with principal inertia `principal` along its axes.
@@ -78,12 +95,35 @@ mod tests {
     use super::*;
 
     #[test]
+    fn rotation_vector_inverts_the_exponential() {
+        for v in [
+            Vector3::new(1e-9, -2e-9, 0.0),
+            Vector3::new(0.3, -0.2, 0.9),
+            Vector3::new(0.0, 3.0, 0.0),
+            Vector3::zeros(),
+        ] {
+            let m = *UnitQuaternion::from_scaled_axis(v)
+                .to_rotation_matrix()
+                .matrix();
+            assert!((rotation_vector(&m) - v).norm() < 1e-12, "{v:?}");
+        }
+    }
+
+    #[test]
     fn free_fall_and_torque_free_spin() {
         let mut s = BodyState::at_rest(Isometry3::identity());
         let g = Vector3::new(0.0, 0.0, -9.81);
         let h = 1e-3;
         for _ in 0..1000 {
-            step(&mut s, 0.1, &Vector3::repeat(1e-5), &Vector3::zeros(), &Vector3::zeros(), &g, h);
+            step(
+                &mut s,
+                0.1,
+                &Vector3::repeat(1e-5),
+                &Vector3::zeros(),
+                &Vector3::zeros(),
+                &g,
+                h,
+            );
         }
         // Symplectic Euler: z = −g h² n(n+1)/2 exactly.
         assert!((s.position().z + 9.81 * h * h * 1000.0 * 1001.0 / 2.0).abs() < 1e-9);
@@ -92,9 +132,22 @@ mod tests {
         let mut s = BodyState::at_rest(Isometry3::identity());
         s.w = Vector3::new(0.0, 0.0, 5.0);
         for _ in 0..1000 {
-            step(&mut s, 0.1, &inertia, &Vector3::zeros(), &Vector3::zeros(), &Vector3::zeros(), h);
+            step(
+                &mut s,
+                0.1,
+                &inertia,
+                &Vector3::zeros(),
+                &Vector3::zeros(),
+                &Vector3::zeros(),
+                h,
+            );
         }
         assert!((s.w - Vector3::new(0.0, 0.0, 5.0)).norm() < 1e-12);
-        assert!(s.pose.rotation.angle_to(&UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 5.0)) < 1e-9);
+        assert!(
+            s.pose
+                .rotation
+                .angle_to(&UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 5.0))
+                < 1e-9
+        );
     }
 }

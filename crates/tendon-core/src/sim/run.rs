@@ -27,11 +27,17 @@ pub struct SimOptions {
     pub duration: f64,
     /// Tracking statistics ignore the first `settle` seconds (0.5 s).
     pub settle: f64,
+    /// Before t = 0 the controller holds the initial pose this long (s, unlogged) so that the
+    /// penalty springs and tendons start loaded (0.1 s).
+    pub preload: f64,
 }
 
 impl Default for SimOptions {
     fn default() -> Self {
-        SimOptions { duration: 3.0, settle: 0.5 }
+        SimOptions {
+            duration: 3.0,
+            settle: 0.5,
+        }
     }
 }
 
@@ -150,10 +156,25 @@ pub struct SimResult {
 
 /// Runs the simulation of `hand` for `opts.duration` seconds.
 pub fn simulate(hand: &Hand, opts: &SimOptions) -> Result<SimResult> {
+    simulate_with_progress(hand, opts, &mut |_, _| {})
+}
+
+/// [`simulate`], calling `progress(done, total)` after every control step.
+pub fn simulate_with_progress(
+    hand: &Hand,
+    opts: &SimOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<SimResult> {
     if !(opts.duration.is_finite() && opts.duration > 0.0 && opts.duration <= 600.0) {
         return Err(TendonError::InvalidArgument(format!(
             "duration must be in (0, 600] s, got {}",
             opts.duration
+        )));
+    }
+    if !(opts.preload.is_finite() && opts.preload >= 0.0 && opts.settle.is_finite()) {
+        return Err(TendonError::InvalidArgument(format!(
+            "preload must be ≥ 0 s and settle finite, got {} and {}",
+            opts.preload, opts.settle
         )));
     }
     let start = Instant::now();
@@ -164,16 +185,39 @@ pub fn simulate(hand: &Hand, opts: &SimOptions) -> Result<SimResult> {
     let h = dt / sub as f64;
     let steps = (opts.duration / dt).round() as usize;
     let mut st: State = sys.initial_state();
-    let traj = Ellipse { spec: spec.trajectory.clone(), start: st.bodies[hand.object].position() };
+    let k_t = spec.tendons.stiffness;
+    let traj = Ellipse {
+        spec: spec.trajectory.clone(),
+        start: st.bodies[hand.object].position(),
+    };
     let reference: Reference = reference::build(&sys, &traj, steps, dt)?;
     let mut ctl = Controller::new(&sys, &st)?;
     let mut sc = sys.scratch();
+    // Load the springs first: hold the initial pose (zero reference velocity and acceleration)
+    // for `opts.preload` seconds, unlogged, so that t = 0 starts from the loaded grasp.
+    let hold = Reference {
+        dt,
+        states: vec![reference.states[0].clone()],
+        acc: vec![vec![[Vector3::zeros(); 2]; sys.bodies()]],
+        max_residual: 0.0,
+    };
+    for _ in 0..(opts.preload / dt).round() as usize {
+        let sol = ctl.step(&sys, &st, &hold, 0)?;
+        for (j, &t) in sol.tensions.iter().enumerate() {
+            st.rest[j] = sys.tendon_length(&st, j) - t / k_t;
+        }
+        for _ in 0..sub {
+            sys.step(&mut st, &mut sc, h);
+        }
+    }
     let mut records = Vec::with_capacity(steps);
     let mut frames = Vec::with_capacity(steps + 1);
-    frames.push(Frame { t: 0.0, poses: st.bodies.iter().map(|b| b.pose).collect() });
+    frames.push(Frame {
+        t: 0.0,
+        poses: st.bodies.iter().map(|b| b.pose).collect(),
+    });
     let (mut solve_total, mut solve_max) = (0.0f64, 0.0f64);
     let mut max_pen: f64 = 0.0;
-    let k_t = spec.tendons.stiffness;
     let obj = hand.object;
     for k in 0..steps {
         let t0 = Instant::now();
@@ -182,11 +226,56 @@ pub fn simulate(hand: &Hand, opts: &SimOptions) -> Result<SimResult> {
         solve_total += el;
         solve_max = solve_max.max(el);
         if sol.fbar.iter().any(|v| !v.is_finite()) {
-            return Err(TendonError::Solver(format!("non-finite tensions at t = {:.4} s", k as f64 * dt)));
+            return Err(TendonError::Solver(format!(
+                "non-finite tensions at t = {:.4} s",
+                k as f64 * dt
+            )));
+        }
+        if k % 10 == 0 && std::env::var("SIM_DEBUG").is_ok() {
+            for v in &sol.violations {
+                eprintln!(
+                    "k {k} violation {:?} {} sigma {:.3}",
+                    v.which.kind,
+                    hand.connections
+                        .get(v.which.item)
+                        .map_or("tendon", |c| c.name.as_str()),
+                    v.sigma
+                );
+            }
+        }
+        if k == 0 && std::env::var("SIM_DEBUG").is_ok() {
+            for (ci, c) in hand.connections.iter().enumerate() {
+                let o = sys.offsets[ci];
+                let m = c.kind.components();
+                eprintln!(
+                    "{} cmd {:?} mine {:?}",
+                    c.name,
+                    &sol.fbar[o..o + m]
+                        .iter()
+                        .map(|v| format!("{v:.3e}"))
+                        .collect::<Vec<_>>(),
+                    table_one(c.kind, &c.params, &sol.fbar[o..o + m])
+                );
+            }
+            eprintln!(
+                "sigma {:?}",
+                sol.sigma
+                    .iter()
+                    .map(|v| format!("{v:.3}"))
+                    .collect::<Vec<_>>()
+            );
+            eprintln!(
+                "t {:?}",
+                sol.tensions
+                    .iter()
+                    .map(|v| format!("{v:.2}"))
+                    .collect::<Vec<_>>()
+            );
         }
         let tensions = sol.tensions.clone();
         let commanded = sol.fbar[..sys.s].to_vec();
-        let (status, iterations, cost, msc) = (sol.status.name(), sol.iterations, sol.cost, sol.max_sigma);
+        let (status, iterations, cost, msc) =
+            (sol.status.name(), sol.iterations, sol.cost, sol.max_sigma);
         for (j, &t) in tensions.iter().enumerate() {
             st.rest[j] = sys.tendon_length(&st, j) - t / k_t;
         }
@@ -209,7 +298,10 @@ pub fn simulate(hand: &Hand, opts: &SimOptions) -> Result<SimResult> {
         }
         let ob = &st.bodies[obj];
         if !ob.position().iter().all(|v| v.is_finite()) {
-            return Err(TendonError::Solver(format!("the simulation diverged at t = {:.4} s", (k + 1) as f64 * dt)));
+            return Err(TendonError::Solver(format!(
+                "the simulation diverged at t = {:.4} s",
+                (k + 1) as f64 * dt
+            )));
         }
         let t = (k + 1) as f64 * dt;
         records.push(StepRecord {
@@ -231,11 +323,32 @@ pub fn simulate(hand: &Hand, opts: &SimOptions) -> Result<SimResult> {
             cost,
             max_sigma_commanded: msc,
         });
-        frames.push(Frame { t, poses: st.bodies.iter().map(|b| b.pose).collect() });
+        frames.push(Frame {
+            t,
+            poses: st.bodies.iter().map(|b| b.pose).collect(),
+        });
+        progress(k + 1, steps);
     }
     let wall = start.elapsed().as_secs_f64();
-    let summary = summarize(hand, &records, opts, wall, solve_total, solve_max, ctl.free(), max_pen, &reference, sub);
-    Ok(SimResult { hand: hand.clone(), offsets: sys.offsets.clone(), records, frames, summary })
+    let summary = summarize(
+        hand,
+        &records,
+        opts,
+        wall,
+        solve_total,
+        solve_max,
+        ctl.free(),
+        max_pen,
+        &reference,
+        sub,
+    );
+    Ok(SimResult {
+        hand: hand.clone(),
+        offsets: sys.offsets.clone(),
+        records,
+        frames,
+        summary,
+    })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -251,9 +364,20 @@ fn summarize(
     reference: &Reference,
     sub: usize,
 ) -> Summary {
-    let err: Vec<(f64, f64)> = records.iter().map(|r| (r.t, (r.position - r.reference).norm())).collect();
-    let late: Vec<f64> = err.iter().filter(|(t, _)| *t > opts.settle).map(|e| e.1).collect();
-    let rms = if late.is_empty() { f64::NAN } else { (late.iter().map(|e| e * e).sum::<f64>() / late.len() as f64).sqrt() };
+    let err: Vec<(f64, f64)> = records
+        .iter()
+        .map(|r| (r.t, (r.position - r.reference).norm()))
+        .collect();
+    let late: Vec<f64> = err
+        .iter()
+        .filter(|(t, _)| *t > opts.settle)
+        .map(|e| e.1)
+        .collect();
+    let rms = if late.is_empty() {
+        f64::NAN
+    } else {
+        (late.iter().map(|e| e * e).sum::<f64>() / late.len() as f64).sqrt()
+    };
     let spec = &hand.spec.tendons;
     let mut max_sigma = f64::NEG_INFINITY;
     let mut min_tension = f64::INFINITY;
@@ -268,7 +392,10 @@ fn summarize(
     }
     let last = 8 * (hand.spec.finger.count - 1);
     let mean = |idx: &[usize]| -> f64 {
-        records.iter().map(|r| idx.iter().map(|&j| r.tensions[last + j]).sum::<f64>() / idx.len() as f64).sum::<f64>()
+        records
+            .iter()
+            .map(|r| idx.iter().map(|&j| r.tensions[last + j]).sum::<f64>() / idx.len() as f64)
+            .sum::<f64>()
             / records.len() as f64
     };
     let count = |s: &str| records.iter().filter(|r| r.status == s).count();
@@ -281,12 +408,16 @@ fn summarize(
         tracking_max_all_m: err.iter().map(|e| e.1).fold(0.0, f64::max),
         min_tension,
         max_sigma,
-        max_sigma_commanded: records.iter().map(|r| r.max_sigma_commanded).fold(f64::NEG_INFINITY, f64::max),
+        max_sigma_commanded: records
+            .iter()
+            .map(|r| r.max_sigma_commanded)
+            .fold(f64::NEG_INFINITY, f64::max),
         real_time_factor: opts.duration / wall,
         wall_time_s: wall,
         control_time_mean_us: solve_total / records.len() as f64,
         control_time_max_us: solve_max,
-        iterations_mean: records.iter().map(|r| r.iterations as f64).sum::<f64>() / records.len() as f64,
+        iterations_mean: records.iter().map(|r| r.iterations as f64).sum::<f64>()
+            / records.len() as f64,
         converged_steps: count("converged"),
         iteration_cap_steps: count("iteration_cap"),
         infeasible_steps: count("infeasible"),
@@ -295,5 +426,69 @@ fn summarize(
         antagonist_mean: mean(&[1, 3, 4, 5, 6, 7]),
         max_penetration_m: max_pen,
         reference_residual: reference.max_residual,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn explore() {
+        let hand = Hand::default_hand();
+        for c in &hand.connections {
+            eprintln!("{} {:?}", c.name, c.coords0);
+        }
+        for (b, p) in hand.bodies.iter().zip(&hand.initial) {
+            eprintln!("{} {:?}", b.name, p.translation.vector.as_slice());
+        }
+        let sys = System::new(hand.clone());
+        let st = sys.initial_state();
+        let mut geoms = Vec::new();
+        sys.geometries(&st, &mut geoms);
+        for g in &geoms {
+            eprintln!("disp {:?} rot {:?}", g.disp.as_slice(), g.rot.as_slice());
+        }
+        let traj = Ellipse {
+            spec: hand.spec.trajectory.clone(),
+            start: st.bodies[hand.object].position(),
+        };
+        let rf = reference::build(&sys, &traj, 5, 1e-3).unwrap();
+        for b in &rf.states[1] {
+            eprintln!("ref v {:?} w {:?}", b.v.as_slice(), b.w.as_slice());
+        }
+        let mut g = nalgebra::DMatrix::zeros(60, 78);
+        sys.gbar(&st, &geoms, &mut g);
+        eprintln!(
+            "gbar finite {} rank {}",
+            g.iter().all(|v| v.is_finite()),
+            g.clone().svd(false, false).rank(1e-9)
+        );
+        let dur: f64 = std::env::var("SIM_DUR")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0.05);
+        let res = simulate(
+            &hand,
+            &SimOptions {
+                duration: dur,
+                settle: 0.0,
+            },
+        )
+        .unwrap();
+        eprintln!("{}", serde_json::to_string_pretty(&res.summary).unwrap());
+        for r in res.records.iter().step_by(5) {
+            eprintln!(
+                "t {:.3} err {:.3e} status {} it {} t1 {:.3} t2 {:.3} pad_fn {:.3} sig {:.3}",
+                r.t,
+                (r.position - r.reference).norm(),
+                r.status,
+                r.iterations,
+                r.tensions[16],
+                r.tensions[17],
+                r.forces[res.offsets[11] + 2],
+                r.max_sigma_commanded
+            );
+        }
     }
 }

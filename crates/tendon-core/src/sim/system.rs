@@ -142,7 +142,12 @@ impl System {
 
     /// The state at t = 0: bodies at rest in the initial poses, tendons at rest length (slack).
     pub fn initial_state(&self) -> State {
-        let bodies: Vec<BodyState> = self.hand.initial.iter().map(|p| BodyState::at_rest(*p)).collect();
+        let bodies: Vec<BodyState> = self
+            .hand
+            .initial
+            .iter()
+            .map(|p| BodyState::at_rest(*p))
+            .collect();
         let mut st = State {
             coords: self.hand.connections.iter().map(|c| c.coords0).collect(),
             rest: vec![0.0; self.r],
@@ -173,12 +178,13 @@ impl System {
     /// 6n × (s + r), wrenches in {P} about the barycentres (zeroed first).
     pub fn gbar(&self, st: &State, geoms: &[ContactGeom], out: &mut DMatrix<f64>) {
         out.fill(0.0);
-        let put = |out: &mut DMatrix<f64>, b: usize, col: usize, f: &Vector3<f64>, m: &Vector3<f64>| {
-            for a in 0..3 {
-                out[(6 * b + a, col)] += f[a];
-                out[(6 * b + 3 + a, col)] += m[a];
-            }
-        };
+        let put =
+            |out: &mut DMatrix<f64>, b: usize, col: usize, f: &Vector3<f64>, m: &Vector3<f64>| {
+                for a in 0..3 {
+                    out[(6 * b + a, col)] += f[a];
+                    out[(6 * b + 3 + a, col)] += m[a];
+                }
+            };
         for (ci, (c, g)) in self.hand.connections.iter().zip(geoms).enumerate() {
             let dirs = contact::unit_directions(c.kind, &g.frame);
             let ck = st.bodies[c.body_k].position();
@@ -214,10 +220,20 @@ impl System {
         let mut k = Vec::with_capacity(self.s + self.r);
         for c in &self.hand.connections {
             let p = &c.params;
-            k.extend([p.tangential_stiffness, p.tangential_stiffness, p.normal_stiffness]);
-            k.extend(std::iter::repeat_n(p.rotational_stiffness, c.kind.moment_axes().len()));
+            k.extend([
+                p.tangential_stiffness,
+                p.tangential_stiffness,
+                p.normal_stiffness,
+            ]);
+            k.extend(std::iter::repeat_n(
+                p.rotational_stiffness,
+                c.kind.moment_axes().len(),
+            ));
         }
-        k.extend(std::iter::repeat_n(self.hand.spec.tendons.stiffness, self.r));
+        k.extend(std::iter::repeat_n(
+            self.hand.spec.tendons.stiffness,
+            self.r,
+        ));
         k
     }
 
@@ -262,9 +278,23 @@ impl System {
         }
         sc.acc.steps += 1;
         for (b, (s, body)) in st.bodies.iter_mut().zip(&self.hand.bodies).enumerate() {
-            rigid::step(s, body.mass, &body.inertia, &sc.force[b], &sc.moment[b], &self.gravity, h);
+            rigid::step(
+                s,
+                body.mass,
+                &body.inertia,
+                &sc.force[b],
+                &sc.moment[b],
+                &self.gravity,
+                h,
+            );
         }
-        for ((c, g), co) in self.hand.connections.iter().zip(&sc.geoms).zip(st.coords.iter_mut()) {
+        for ((c, g), co) in self
+            .hand
+            .connections
+            .iter()
+            .zip(&sc.geoms)
+            .zip(st.coords.iter_mut())
+        {
             contact::advance(c.kind, g, co, h);
         }
     }

@@ -17,7 +17,7 @@ pub struct Sample {
 }
 
 /// The ellipse through the initial barycentre `start` (at phase 0).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Ellipse {
     /// Parameters.
     pub spec: EllipseSpec,
@@ -38,7 +38,8 @@ impl Ellipse {
         Sample {
             p: self.start + Vector3::new(a * (c - 1.0), 0.0, b * s),
             v: dphi * Vector3::new(-a * s, 0.0, b * c),
-            a: ddphi * Vector3::new(-a * s, 0.0, b * c) + dphi * dphi * Vector3::new(-a * c, 0.0, -b * s),
+            a: ddphi * Vector3::new(-a * s, 0.0, b * c)
+                + dphi * dphi * Vector3::new(-a * c, 0.0, -b * s),
         }
     }
 }
@@ -50,7 +51,11 @@ mod tests {
     #[test]
     fn derivatives_match_finite_differences_and_it_closes() {
         let e = Ellipse {
-            spec: EllipseSpec { semi_x: 0.008, semi_z: 0.005, period: 3.0 },
+            spec: EllipseSpec {
+                semi_x: 0.008,
+                semi_z: 0.005,
+                period: 3.0,
+            },
             start: Vector3::new(0.0, 0.0, 0.1),
         };
         let h = 1e-5;

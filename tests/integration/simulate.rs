@@ -1,0 +1,188 @@
+//! The hand simulation of section VI: acceptance checks on the bundled default hand.
+//!
+//! The debug build runs our crates unoptimized (a control step costs tens of milliseconds), so
+//! the checks here run a short simulation (0.12 s, and 0.03 s twice for reproducibility); the
+//! full 3 s run, with the tracking figures, is checked by `full_run_with_the_release_binary`
+//! when `target/release/tendon` has been built (`cargo build --release -p tendon-cli`).
+
+use mcap::MessageStream;
+use std::collections::BTreeMap;
+use tendon_core::sim::{self, Hand, LogOptions, SimOptions};
+
+fn run(duration: f64) -> sim::SimResult {
+    sim::simulate(
+        &Hand::default_hand(),
+        &SimOptions {
+            duration,
+            settle: 0.05,
+        },
+    )
+    .expect("simulation runs")
+}
+
+fn topics(bytes: &[u8]) -> BTreeMap<String, Vec<serde_json::Value>> {
+    let mut out: BTreeMap<String, Vec<serde_json::Value>> = BTreeMap::new();
+    for m in MessageStream::new(bytes).expect("an MCAP file") {
+        let m = m.expect("a message");
+        assert_eq!(m.channel.message_encoding, "json");
+        let v: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON message");
+        out.entry(m.channel.topic.clone()).or_default().push(v);
+    }
+    out
+}
+
+#[test]
+fn short_run_meets_the_constraints_and_newton_euler() {
+    let res = run(0.12);
+    let hand = &res.hand;
+    let t_min = hand.spec.tendons.t_min;
+    let s = &res.summary;
+    assert_eq!(s.control_steps, 120);
+    // Every commanded tension at least t_min, every commanded constraint held, no NaN.
+    for r in &res.records {
+        assert!(
+            r.tensions.iter().all(|t| t.is_finite() && *t >= t_min),
+            "t = {}",
+            r.t
+        );
+        assert!(
+            r.max_sigma_commanded <= 0.0,
+            "t = {}: σ = {}",
+            r.t,
+            r.max_sigma_commanded
+        );
+        assert!(r.forces.iter().chain(&r.commanded).all(|v| v.is_finite()));
+        assert!(r.position.iter().all(|v| v.is_finite()));
+    }
+    // Table I for the actual penalty forces once the springs have loaded (after 20 ms).
+    for r in res.records.iter().filter(|r| r.t > 0.02) {
+        for (c, sg) in hand.connections.iter().zip(&r.sigma) {
+            assert!(
+                sg.iter().all(|v| *v <= 0.0),
+                "t = {}: {} σ = {sg:?}",
+                r.t,
+                c.name
+            );
+        }
+    }
+    assert!(s.max_sigma <= 0.0 || res.records.iter().any(|r| r.t <= 0.02));
+    // Newton-Euler for the object on the logged data: m Δv/Δt = Σ f_pads + m g and, the object
+    // being a homogeneous sphere, I Δω/Δt = Σ moments about its barycentre.
+    let obj = &hand.bodies[hand.object];
+    let g = nalgebra::Vector3::from(hand.spec.gravity);
+    let pads: Vec<usize> = (0..hand.connections.len())
+        .filter(|&c| hand.connections[c].body_k == hand.object)
+        .collect();
+    assert_eq!(pads.len(), 3);
+    let dt = 1.0 / hand.spec.control.rate_hz;
+    for w in res.records.windows(2) {
+        let f: nalgebra::Vector3<f64> = pads.iter().map(|&c| w[1].world_force[c]).sum();
+        let m: nalgebra::Vector3<f64> = pads.iter().map(|&c| w[1].world_moment[c]).sum();
+        let lin = obj.mass * (w[1].velocity - w[0].velocity) / dt - (f + obj.mass * g);
+        let ang = obj.inertia.x * (w[1].angular_velocity - w[0].angular_velocity) / dt - m;
+        assert!(
+            lin.norm() < 1e-9 * (1.0 + f.norm()),
+            "t = {}: linear residual {lin:?}",
+            w[1].t
+        );
+        assert!(
+            ang.norm() < 1e-9 * (1.0 + m.norm()),
+            "t = {}: angular residual {ang:?}",
+            w[1].t
+        );
+    }
+    // Flexors 1 and 3 of the last finger well above its antagonists 2, 4-8.
+    assert!(
+        s.flexor_mean > 5.0 * s.antagonist_mean,
+        "{} vs {}",
+        s.flexor_mean,
+        s.antagonist_mean
+    );
+    // The log reads back with the expected topics and counts.
+    let bytes = sim::mcap_bytes(&res, &LogOptions::default()).unwrap();
+    let t = topics(&bytes);
+    let n = res.records.len();
+    for topic in [
+        "/object/reference",
+        "/object/actual",
+        "/tendons",
+        "/contacts",
+        "/optimizer",
+    ] {
+        assert_eq!(t[topic].len(), n, "{topic}");
+    }
+    assert_eq!(t["/tf"].len(), hand.bodies.len() * (n / 10 + 1));
+    assert_eq!(t["/scene"].len(), 1);
+    assert_eq!(t["/tendons"][0]["tensions"].as_array().unwrap().len(), 24);
+    assert_eq!(t["/contacts"][0]["contacts"].as_array().unwrap().len(), 12);
+    assert!(t["/tf"][0]["timestamp"]["nsec"].is_u64());
+    // Plots are SVG documents.
+    for (name, svg) in sim::plot::plots(&res) {
+        assert!(
+            svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn identical_inputs_give_identical_files() {
+    let a = sim::mcap_bytes(&run(0.03), &LogOptions::default()).unwrap();
+    let b = sim::mcap_bytes(&run(0.03), &LogOptions::default()).unwrap();
+    assert!(a.len() > 1000);
+    assert!(a == b, "two runs differ");
+}
+
+#[test]
+fn bad_hand_files_are_rejected() {
+    let text = sim::DEFAULT_HAND.replace("count = 3", "count = 0");
+    let err = sim::HandSpec::from_toml(&text, "hand.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("finger.count"), "{err}");
+    let err = sim::simulate(
+        &Hand::default_hand(),
+        &SimOptions {
+            duration: -1.0,
+            settle: 0.5,
+        },
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("duration"));
+}
+
+#[test]
+fn full_run_with_the_release_binary() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let bin = root.join("target/release/tendon");
+    if !bin.exists() {
+        eprintln!(
+            "note: {} not built; the full 3 s run is checked when it is",
+            bin.display()
+        );
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("tendon-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("run.mcap");
+    let o = std::process::Command::new(&bin)
+        .args(["simulate", "--duration", "3", "--json", "--quiet", "--out"])
+        .arg(&out)
+        .arg("--plots")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(s["control_steps"], 3000);
+    assert!(s["tracking_rms_m"].as_f64().unwrap() < 1e-3, "{s}");
+    assert!(s["min_tension"].as_f64().unwrap() >= 0.1, "{s}");
+    assert!(s["max_sigma_commanded"].as_f64().unwrap() <= 0.0, "{s}");
+    assert!(
+        s["flexor_mean"].as_f64().unwrap() > 5.0 * s["antagonist_mean"].as_f64().unwrap(),
+        "{s}"
+    );
+    let t = topics(&std::fs::read(&out).unwrap());
+    assert_eq!(t["/tendons"].len(), 3000);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,69 @@
+"""The hand simulation from Python: arrays, constraints and the MCAP log read with the PyPI
+``mcap`` package. Runs a short simulation (the extension is built in debug by ``maturin develop``)."""
+
+import json
+
+import numpy as np
+import pytest
+from mcap.reader import make_reader
+
+import tendon
+
+DURATION = 0.03
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sim") / "run.mcap"
+    res = tendon.simulate_hand(duration=DURATION, out=str(out))
+    return res, out
+
+
+def test_arrays(run):
+    res, _ = run
+    n = len(res["time"])
+    assert n == 30
+    assert res["object_position"].shape == (n, 3)
+    assert res["object_orientation"].shape == (n, 4)
+    assert res["reference_position"].shape == (n, 3)
+    assert res["tensions"].shape == (n, 24)
+    assert res["contact_forces"].shape[0] == n
+    assert np.all(np.isfinite(res["tensions"]))
+    assert np.all(res["tensions"] >= 0.1)
+    assert np.allclose(np.linalg.norm(res["object_orientation"], axis=1), 1.0)
+    assert res["summary"]["control_steps"] == n
+    assert len(res["contact_names"]) == 12 and len(res["tendon_names"]) == 24
+
+
+def test_mcap_reads_back(run):
+    res, out = run
+    counts = {}
+    schemas = {}
+    with open(out, "rb") as f:
+        reader = make_reader(f)
+        for schema, channel, message in reader.iter_messages():
+            counts[channel.topic] = counts.get(channel.topic, 0) + 1
+            schemas[channel.topic] = schema.name
+            if channel.topic == "/tendons":
+                assert len(json.loads(message.data)["tensions"]) == 24
+    n = len(res["time"])
+    for topic in ["/object/reference", "/object/actual", "/tendons", "/contacts", "/optimizer"]:
+        assert counts[topic] == n
+    assert counts["/tf"] == 10 * (n // 10 + 1)
+    assert schemas["/tf"] == "foxglove.FrameTransform"
+    assert schemas["/scene"] == "foxglove.SceneUpdate"
+
+
+def test_bad_input_raises_value_error():
+    with pytest.raises(ValueError, match="duration"):
+        tendon.simulate_hand(duration=-1.0)
+    with pytest.raises(ValueError, match="finger.count"):
+        text = open_default().replace("count = 3", "count = 0")
+        tendon.simulate_hand(hand_toml=text)
+
+
+def open_default():
+    import pathlib
+
+    root = pathlib.Path(__file__).resolve().parents[2]
+    return (root / "crates/tendon-core/src/sim/hand.toml").read_text()
