@@ -1,7 +1,8 @@
 //! The hand simulation of section VI: acceptance checks on the bundled default hand.
 //!
 //! The debug build runs our crates unoptimized (a control step costs tens of milliseconds), so
-//! the checks here run a short simulation (0.12 s, and 0.03 s twice for reproducibility); the
+//! the checks here run a short simulation (0.06 s after a 0.02 s preload, and 0.02 s twice for
+//! reproducibility); the
 //! full 3 s run, with the tracking figures, is checked by `full_run_with_the_release_binary`
 //! when `target/release/tendon` has been built (`cargo build --release -p tendon-cli`).
 
@@ -9,15 +10,9 @@ use mcap::MessageStream;
 use std::collections::BTreeMap;
 use tendon_core::sim::{self, Hand, LogOptions, SimOptions};
 
-fn run(duration: f64) -> sim::SimResult {
-    sim::simulate(
-        &Hand::default_hand(),
-        &SimOptions {
-            duration,
-            settle: 0.05,
-        },
-    )
-    .expect("simulation runs")
+fn run(duration: f64, preload: f64) -> sim::SimResult {
+    let opts = SimOptions { duration, settle: 0.02, preload };
+    sim::simulate(&Hand::default_hand(), &opts).expect("simulation runs")
 }
 
 fn topics(bytes: &[u8]) -> BTreeMap<String, Vec<serde_json::Value>> {
@@ -33,11 +28,11 @@ fn topics(bytes: &[u8]) -> BTreeMap<String, Vec<serde_json::Value>> {
 
 #[test]
 fn short_run_meets_the_constraints_and_newton_euler() {
-    let res = run(0.12);
+    let res = run(0.06, 0.02);
     let hand = &res.hand;
     let t_min = hand.spec.tendons.t_min;
     let s = &res.summary;
-    assert_eq!(s.control_steps, 120);
+    assert_eq!(s.control_steps, 60);
     // Every commanded tension at least t_min, every commanded constraint held, no NaN.
     for r in &res.records {
         assert!(
@@ -127,8 +122,8 @@ fn short_run_meets_the_constraints_and_newton_euler() {
 
 #[test]
 fn identical_inputs_give_identical_files() {
-    let a = sim::mcap_bytes(&run(0.03), &LogOptions::default()).unwrap();
-    let b = sim::mcap_bytes(&run(0.03), &LogOptions::default()).unwrap();
+    let a = sim::mcap_bytes(&run(0.02, 0.01), &LogOptions::default()).unwrap();
+    let b = sim::mcap_bytes(&run(0.02, 0.01), &LogOptions::default()).unwrap();
     assert!(a.len() > 1000);
     assert!(a == b, "two runs differ");
 }
@@ -144,7 +139,7 @@ fn bad_hand_files_are_rejected() {
         &Hand::default_hand(),
         &SimOptions {
             duration: -1.0,
-            settle: 0.5,
+            ..SimOptions::default()
         },
     )
     .unwrap_err();

@@ -7,7 +7,8 @@
 //! forces and Table II value of the commanded tensions; negative when all hold),
 //! `max_sigma_commanded`, `real_time_factor`, `wall_time_s`, `control_time_mean_us`,
 //! `control_time_max_us`, `iterations_mean`, `converged_steps`, `iteration_cap_steps`,
-//! `infeasible_steps`, `free_parameters`, `flexor_mean`, `antagonist_mean`,
+//! `infeasible_steps`, `free_parameters`, `flexor_mean` (tendons 1, 3 of the last finger),
+//! `antagonist_mean` (its tendons 2, 4, 6, 7, 8), `tendon5_mean`,
 //! `max_penetration_m`, `reference_residual`, plus `out` and `plots` (the files written).
 //! Wall-clock figures appear only here, never in the MCAP file, which is byte-identical for
 //! identical inputs.

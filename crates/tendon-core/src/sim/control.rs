@@ -137,8 +137,12 @@ impl Controller {
         }
         chosen.sort_unstable();
         let e = chosen.len();
+        // The optimizer smooths ‖f‖ and |m| by ε = smoothing·κ in both newtons and newton-metres;
+        // with torsion coefficients β of a few hundred m⁻¹ the default (0.1) would add β·ε ≈ 1 N
+        // to every friction cone, so a much smaller smoothing is used.
         let settings = Settings {
             max_iterations: sys.hand.spec.control.max_iterations,
+            smoothing: 1e-4,
             ..Settings::default()
         };
         c.opt = TensionOptimizer::new(&layout(sys, e), settings)?;

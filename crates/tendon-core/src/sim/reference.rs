@@ -5,8 +5,8 @@
 //! constraints on 3 free bodies) but of rank 17: with the object held, the three flexion axes and
 //! the pad's rolling axis about the finger's lateral direction form a planar four-bar, one
 //! self-motion per finger. B stacks the kinetic-energy-weighted least-norm solution
-//! −M_f^(-1/2) (A_f M_f^(-1/2))⁺ A_o per finger (SVD, relative tolerance 1e-9) and the identity
-//! for the object. The reference is integrated at the control rate with a closed-loop correction
+//! −M_f^(-1/2) (A_f M_f^(-1/2))⁺ A_o per finger (SVD truncating the smallest singular value,
+//! the self-motion) and the identity for the object. The reference is integrated at the control rate with a closed-loop correction
 //! (−λ times the constraint residual, λ = 0.2/h) that keeps it on the contact manifold, the
 //! contact coordinates rolled by Montana's equations (14); θ̈^r by central differences.
 
@@ -106,7 +106,11 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                 scales[b] = (1.0 / body.mass.sqrt(), inv_sqrt);
             }
             let svd = af.svd(true, true);
-            let tol = 1e-9 * svd.singular_values.max();
+            // Drop exactly the smallest singular value (the self-motion): a fixed relative
+            // tolerance would let it back in once the integration drift lifts it off zero.
+            let mut sv: Vec<f64> = svd.singular_values.iter().copied().collect();
+            sv.sort_by(f64::total_cmp);
+            let tol = (sv[0].max(1e-300) * sv[1]).sqrt();
             let z = svd.solve(&rhs, tol).map_err(|e| {
                 TendonError::Infeasible(format!(
                     "finger {}: the differential inverse kinematics (33) failed at t = {:.3} s: {e}",
@@ -186,9 +190,9 @@ mod tests {
             spec: hand.spec.trajectory.clone(),
             start: st.bodies[hand.object].position(),
         };
-        let r = build(&sys, &traj, 300, 1e-3).unwrap();
+        let r = build(&sys, &traj, 3000, 1e-3).unwrap();
         eprintln!("max residual {:e}", r.max_residual);
-        for k in [0, 1, 2, 5, 50, 299] {
+        for k in [0, 1, 2, 5, 50, 299, 404, 1500, 2999] {
             eprintln!(
                 "k {k} v {:?} w {:?}",
                 r.states[k][2].v.as_slice(),

@@ -37,6 +37,7 @@ impl Default for SimOptions {
         SimOptions {
             duration: 3.0,
             settle: 0.5,
+            preload: 0.1,
         }
     }
 }
@@ -131,8 +132,10 @@ pub struct Summary {
     pub free_parameters: usize,
     /// Mean commanded tension of the flexors 1 and 3 of the last finger (N).
     pub flexor_mean: f64,
-    /// Mean commanded tension of its tendons 2, 4-8 (N).
+    /// Mean commanded tension of its antagonists 2, 4, 6, 7, 8 (N).
     pub antagonist_mean: f64,
+    /// Mean commanded tension of its proximal flexor 5 (N).
+    pub tendon5_mean: f64,
     /// Deepest penetration of any contact (m).
     pub max_penetration_m: f64,
     /// Largest constraint residual of the reference (33) (m or rad).
@@ -231,10 +234,12 @@ pub fn simulate_with_progress(
                 k as f64 * dt
             )));
         }
-        if k % 10 == 0 && std::env::var("SIM_DEBUG").is_ok() {
+        if (k % 10 == 0 || sol.max_sigma > 0.0) && std::env::var("SIM_DEBUG").is_ok() {
             for v in &sol.violations {
                 eprintln!(
-                    "k {k} violation {:?} {} sigma {:.3}",
+                    "k {k} {} it {} violation {:?} {} sigma {:.3}",
+                    sol.status.name(),
+                    sol.iterations,
                     v.which.kind,
                     hand.connections
                         .get(v.which.item)
@@ -423,7 +428,8 @@ fn summarize(
         infeasible_steps: count("infeasible"),
         free_parameters: free,
         flexor_mean: mean(&[0, 2]),
-        antagonist_mean: mean(&[1, 3, 4, 5, 6, 7]),
+        antagonist_mean: mean(&[1, 3, 5, 6, 7]),
+        tendon5_mean: mean(&[4]),
         max_penetration_m: max_pen,
         reference_residual: reference.max_residual,
     }
@@ -473,11 +479,12 @@ mod tests {
             &SimOptions {
                 duration: dur,
                 settle: 0.0,
+                preload: 0.1,
             },
         )
         .unwrap();
         eprintln!("{}", serde_json::to_string_pretty(&res.summary).unwrap());
-        for r in res.records.iter().step_by(5) {
+        for r in res.records.iter().step_by(100) {
             eprintln!(
                 "t {:.3} err {:.3e} status {} it {} t1 {:.3} t2 {:.3} pad_fn {:.3} sig {:.3}",
                 r.t,
