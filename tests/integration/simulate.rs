@@ -11,7 +11,11 @@ use std::collections::BTreeMap;
 use tendon_core::sim::{self, Hand, LogOptions, SimOptions};
 
 fn run(duration: f64, preload: f64) -> sim::SimResult {
-    let opts = SimOptions { duration, settle: 0.02, preload };
+    let opts = SimOptions {
+        duration,
+        settle: 0.02,
+        preload,
+    };
     sim::simulate(&Hand::default_hand(), &opts).expect("simulation runs")
 }
 

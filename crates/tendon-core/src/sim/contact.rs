@@ -149,8 +149,8 @@ pub fn advance(kind: ConnectionKind, g: &ContactGeom, coords: &mut montana::Cont
 /// its opposite about i's barycentre. These are the columns of G (10)-(13) for this connection.
 pub fn unit_directions(kind: ConnectionKind, frame: &Matrix3<f64>) -> [(Vector3<f64>, bool); 5] {
     let mut out = [(Vector3::zeros(), false); 5];
-    for a in 0..3 {
-        out[a] = (frame.column(a).into(), false);
+    for (a, o) in out.iter_mut().take(3).enumerate() {
+        *o = (frame.column(a).into(), false);
     }
     for (n, &a) in kind.moment_axes().iter().enumerate() {
         out[3 + n] = (frame.column(a).into(), true);

@@ -338,7 +338,7 @@ impl HandSpec {
                 f.saddle_c, f.saddle_a
             ));
         }
-        if !(f.contact_latitude.abs() < 60.0) {
+        if f.contact_latitude.is_nan() || f.contact_latitude.abs() >= 60.0 {
             return Err(format!(
                 "finger.contact_latitude must be within ±60 degrees, got {}",
                 f.contact_latitude
@@ -536,7 +536,7 @@ impl Hand {
                 Matrix3::from_columns(&[xf, ez.cross(&xf), ez]),
                 -base_radius * xf,
             );
-            for j in 0..3 {
+            for (j, local_pose) in local.iter().enumerate() {
                 let (m, l, r) = (f.masses[j], f.lengths[j], f.radius);
                 bodies.push(BodyModel {
                     name: format!("finger{}/phalanx{}", fi + 1, j + 1),
@@ -549,7 +549,7 @@ impl Hand {
                     radius: r,
                     length: l,
                 });
-                initial.push(frame * local[j]);
+                initial.push(frame * local_pose);
             }
             let b = 3 * fi;
             let kinds = [

@@ -203,6 +203,7 @@ pub fn simulate_with_progress(
         states: vec![reference.states[0].clone()],
         acc: vec![vec![[Vector3::zeros(); 2]; sys.bodies()]],
         max_residual: 0.0,
+        residuals: vec![0.0],
     };
     for _ in 0..(opts.preload / dt).round() as usize {
         let sol = ctl.step(&sys, &st, &hold, 0)?;
@@ -233,49 +234,6 @@ pub fn simulate_with_progress(
                 "non-finite tensions at t = {:.4} s",
                 k as f64 * dt
             )));
-        }
-        if (k % 10 == 0 || sol.max_sigma > 0.0) && std::env::var("SIM_DEBUG").is_ok() {
-            for v in &sol.violations {
-                eprintln!(
-                    "k {k} {} it {} violation {:?} {} sigma {:.3}",
-                    sol.status.name(),
-                    sol.iterations,
-                    v.which.kind,
-                    hand.connections
-                        .get(v.which.item)
-                        .map_or("tendon", |c| c.name.as_str()),
-                    v.sigma
-                );
-            }
-        }
-        if k == 0 && std::env::var("SIM_DEBUG").is_ok() {
-            for (ci, c) in hand.connections.iter().enumerate() {
-                let o = sys.offsets[ci];
-                let m = c.kind.components();
-                eprintln!(
-                    "{} cmd {:?} mine {:?}",
-                    c.name,
-                    &sol.fbar[o..o + m]
-                        .iter()
-                        .map(|v| format!("{v:.3e}"))
-                        .collect::<Vec<_>>(),
-                    table_one(c.kind, &c.params, &sol.fbar[o..o + m])
-                );
-            }
-            eprintln!(
-                "sigma {:?}",
-                sol.sigma
-                    .iter()
-                    .map(|v| format!("{v:.3}"))
-                    .collect::<Vec<_>>()
-            );
-            eprintln!(
-                "t {:?}",
-                sol.tensions
-                    .iter()
-                    .map(|v| format!("{v:.2}"))
-                    .collect::<Vec<_>>()
-            );
         }
         let tensions = sol.tensions.clone();
         let commanded = sol.fbar[..sys.s].to_vec();
@@ -432,70 +390,5 @@ fn summarize(
         tendon5_mean: mean(&[4]),
         max_penetration_m: max_pen,
         reference_residual: reference.max_residual,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn explore() {
-        let hand = Hand::default_hand();
-        for c in &hand.connections {
-            eprintln!("{} {:?}", c.name, c.coords0);
-        }
-        for (b, p) in hand.bodies.iter().zip(&hand.initial) {
-            eprintln!("{} {:?}", b.name, p.translation.vector.as_slice());
-        }
-        let sys = System::new(hand.clone());
-        let st = sys.initial_state();
-        let mut geoms = Vec::new();
-        sys.geometries(&st, &mut geoms);
-        for g in &geoms {
-            eprintln!("disp {:?} rot {:?}", g.disp.as_slice(), g.rot.as_slice());
-        }
-        let traj = Ellipse {
-            spec: hand.spec.trajectory.clone(),
-            start: st.bodies[hand.object].position(),
-        };
-        let rf = reference::build(&sys, &traj, 5, 1e-3).unwrap();
-        for b in &rf.states[1] {
-            eprintln!("ref v {:?} w {:?}", b.v.as_slice(), b.w.as_slice());
-        }
-        let mut g = nalgebra::DMatrix::zeros(60, 78);
-        sys.gbar(&st, &geoms, &mut g);
-        eprintln!(
-            "gbar finite {} rank {}",
-            g.iter().all(|v| v.is_finite()),
-            g.clone().svd(false, false).rank(1e-9)
-        );
-        let dur: f64 = std::env::var("SIM_DUR")
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(0.05);
-        let res = simulate(
-            &hand,
-            &SimOptions {
-                duration: dur,
-                settle: 0.0,
-                preload: 0.1,
-            },
-        )
-        .unwrap();
-        eprintln!("{}", serde_json::to_string_pretty(&res.summary).unwrap());
-        for r in res.records.iter().step_by(100) {
-            eprintln!(
-                "t {:.3} err {:.3e} status {} it {} t1 {:.3} t2 {:.3} pad_fn {:.3} sig {:.3}",
-                r.t,
-                (r.position - r.reference).norm(),
-                r.status,
-                r.iterations,
-                r.tensions[16],
-                r.tensions[17],
-                r.forces[res.offsets[11] + 2],
-                r.max_sigma_commanded
-            );
-        }
     }
 }

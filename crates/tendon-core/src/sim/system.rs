@@ -256,8 +256,9 @@ impl System {
                 sc.moment[i] -= (g.p_i - st.bodies[i].position()).cross(&fw) + mw;
             }
             let o = self.offsets[ci];
-            for n in 0..c.kind.components() {
-                sc.acc.components[o + n] += f[n];
+            let m = c.kind.components();
+            for (a, v) in sc.acc.components[o..o + m].iter_mut().zip(&f) {
+                *a += v;
             }
             sc.acc.force[ci] += fw;
             sc.acc.moment[ci] += mk;
