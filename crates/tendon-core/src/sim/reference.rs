@@ -7,7 +7,13 @@
 //! self-motion per finger. B stacks the kinetic-energy-weighted least-norm solution
 //! −M_f^(-1/2) (A_f M_f^(-1/2))⁺ A_o per finger (SVD truncating the smallest singular value,
 //! the self-motion, and any below 1e-6 of the largest) and the identity for the object; along the self-motion a posture task
-//! ([`POSTURE_GAIN`]) keeps each finger near its initial posture. The reference is integrated at the control rate with a closed-loop correction
+//! ([`POSTURE_GAIN`]) keeps each finger near its initial posture.
+//!
+//! Known limitation: the ellipse lies in the plane of finger 1; fingers 2 and 3 see it
+//! obliquely, and along the far half of the ellipse the least-norm solution leaves a lateral
+//! (pad y) constraint residual that reaches 1.7 mm at t ≈ 1.5 s on the default hand before
+//! decaying again (finger 1 stays below 2e-7 m). The closed-loop simulation diverges near
+//! t ≈ 1.2 s as a consequence; see the report of the simulation issue. The reference is integrated at the control rate with a closed-loop correction
 //! (−λ times the constraint residual, λ = 0.2/h) that keeps it on the contact manifold, the
 //! contact coordinates rolled by Montana's equations (14); θ̈^r by central differences.
 
