@@ -5,4 +5,5 @@ mod dexterity;
 mod enumerate;
 mod feasibility;
 mod inverse;
+mod simulate;
 mod tension;

@@ -2,17 +2,30 @@
 //! θ̇^r = B(t) θ̇_o^r: with A = Gᵀ the rigid-contact constraint Jacobian (the transpose of the
 //! contact part of Ḡ in the same coordinates), the rows of finger f involve only its three
 //! phalanges and the object, A_f θ̇_f + A_o θ̇_o = 0 with A_f square (18 × 18: 4 + 5 + 5 + 4
-//! constraints on 3 free bodies), so B stacks −A_f⁻¹ A_o per finger and the identity for the
-//! object. The reference is integrated at the control rate with a closed-loop correction
+//! constraints on 3 free bodies) but of rank 17: with the object held, the three flexion axes and
+//! the pad's rolling axis about the finger's lateral direction form a planar four-bar, one
+//! self-motion per finger. B stacks the kinetic-energy-weighted least-norm solution
+//! −M_f^(-1/2) (A_f M_f^(-1/2))⁺ A_o per finger (SVD truncating the smallest singular value,
+//! the self-motion, and any below 1e-6 of the largest) and the identity for the object; along the self-motion a posture task
+//! ([`POSTURE_GAIN`]) keeps each finger near its initial posture.
+//!
+//! Known limitation: the ellipse lies in the plane of finger 1; fingers 2 and 3 see it
+//! obliquely, and along the far half of the ellipse the least-norm solution leaves a lateral
+//! (pad y) constraint residual that reaches 1.7 mm at t ≈ 1.5 s on the default hand before
+//! decaying again (finger 1 stays below 2e-7 m). The closed-loop simulation diverges near
+//! t ≈ 1.2 s as a consequence; see the report of the simulation issue. The reference is integrated at the control rate with a closed-loop correction
 //! (−λ times the constraint residual, λ = 0.2/h) that keeps it on the contact manifold, the
 //! contact coordinates rolled by Montana's equations (14); θ̈^r by central differences.
 
 use super::contact;
-use super::rigid::BodyState;
+use super::rigid::{BodyState, rotation_vector};
 use super::system::System;
 use super::trajectory::Ellipse;
 use crate::error::{Result, TendonError};
-use nalgebra::{DMatrix, DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+
+/// Gain λ_n of the posture task in the self-motion of each finger (1/s).
+pub const POSTURE_GAIN: f64 = 5.0;
 
 /// Reference states (poses and twists) and accelerations at every control step.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,6 +38,8 @@ pub struct Reference {
     pub acc: Vec<Vec<[Vector3<f64>; 2]>>,
     /// Largest constraint residual met along the way (m or rad).
     pub max_residual: f64,
+    /// Largest constraint residual at every step.
+    pub residuals: Vec<f64>,
 }
 
 /// Residual of connection `c` along its constrained directions.
@@ -48,7 +63,9 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
     let lambda = 0.2 / dt;
     let mut states = Vec::with_capacity(steps + 1);
     let mut max_residual: f64 = 0.0;
+    let mut residuals = Vec::with_capacity(steps + 1);
     for k in 0..=steps {
+        let mut step_residual: f64 = 0.0;
         let s = traj.sample(k as f64 * dt);
         st.bodies[obj] = BodyState {
             pose: Isometry3::from_parts(Translation3::from(s.p), q0),
@@ -59,14 +76,19 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
         sys.gbar(&st, &geoms, &mut g);
         for f in 0..nf {
             let conns = 4 * f..4 * f + 4;
-            let (c0, c1) = (sys.offsets[4 * f], sys.offsets[4 * f + 3] + hand.connections[4 * f + 3].kind.components());
+            let (c0, c1) = (
+                sys.offsets[4 * f],
+                sys.offsets[4 * f + 3] + hand.connections[4 * f + 3].kind.components(),
+            );
             let m = c1 - c0;
             res.clear();
             for c in conns {
                 residual(hand.connections[c].kind, &geoms[c], &mut res);
             }
             max_residual = res.iter().fold(max_residual, |a, r| a.max(r.abs()));
+            step_residual = res.iter().fold(step_residual, |a, r| a.max(r.abs()));
             let mut af = DMatrix::zeros(m, 18);
+            let mut scales = [(0.0, Matrix3::zeros()); 3];
             let mut rhs = DVector::zeros(m);
             let vo = [s.v.x, s.v.y, s.v.z, 0.0, 0.0, 0.0];
             for row in 0..m {
@@ -78,13 +100,78 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                 let ao: f64 = (0..6).map(|a| g[(6 * obj + a, c0 + row)] * vo[a]).sum();
                 rhs[row] = -ao - lambda * res[row];
             }
-            let x = af.lu().solve(&rhs).ok_or_else(|| {
+            // Kinetic-energy-weighted least-norm solution: with the object held, each finger keeps
+            // one self-motion (its flexion axes and the pad's rolling axis form a planar four-bar).
+            for (b, scale) in scales.iter_mut().enumerate() {
+                let body = &hand.bodies[3 * f + b];
+                let rot = st.bodies[3 * f + b].rotation();
+                for a in 0..3 {
+                    let col = 6 * b + a;
+                    let s_lin = 1.0 / body.mass.sqrt();
+                    for row in 0..m {
+                        af[(row, col)] *= s_lin;
+                    }
+                }
+                // Angular columns: multiply by I_w^(-1/2) (world inertia).
+                let inv_sqrt = rot
+                    * Matrix3::from_diagonal(&body.inertia.map(|v| 1.0 / v.sqrt()))
+                    * rot.transpose();
+                let block = af.view((0, 6 * b + 3), (m, 3)) * inv_sqrt;
+                af.view_mut((0, 6 * b + 3), (m, 3)).copy_from(&block);
+                *scale = (1.0 / body.mass.sqrt(), inv_sqrt);
+            }
+            let svd = af.svd(true, true);
+            // Drop exactly the smallest singular value (the self-motion): a fixed relative
+            // tolerance would let it back in once the integration drift lifts it off zero.
+            let mut sv: Vec<f64> = svd.singular_values.iter().copied().collect();
+            sv.sort_by(f64::total_cmp);
+            let tol = (sv[0].max(1e-300) * sv[1])
+                .sqrt()
+                .max(1e-6 * sv[sv.len() - 1]);
+            let z = svd.solve(&rhs, tol).map_err(|e| {
                 TendonError::Infeasible(format!(
-                    "finger {} is singular at t = {:.3} s: the differential inverse kinematics (33) has no solution",
+                    "finger {}: the differential inverse kinematics (33) failed at t = {:.3} s: {e}",
                     f + 1,
                     k as f64 * dt
                 ))
             })?;
+            let mut z = z;
+            // Posture task in the null space: move along the self-motion (the right singular
+            // vector v of the dropped value) to keep the finger near its initial posture,
+            // z += −λ_n (vᵀ M^(1/2) e) v with e the pose error from t = 0, λ_n = 5 /s.
+            let imin = (0..svd.singular_values.len())
+                .min_by(|&a, &b| svd.singular_values[a].total_cmp(&svd.singular_values[b]))
+                .unwrap_or(0);
+            if let Some(vt) = &svd.v_t {
+                let v = vt.row(imin).transpose();
+                let mut proj = 0.0;
+                for b in 0..3 {
+                    let j = 3 * f + b;
+                    let (body, s0) = (&hand.bodies[j], &hand.initial[j]);
+                    let rot = st.bodies[j].rotation();
+                    let ep = (st.bodies[j].position() - s0.translation.vector) * body.mass.sqrt();
+                    let er = rotation_vector(
+                        &(rot * s0.rotation.to_rotation_matrix().matrix().transpose()),
+                    );
+                    let sq = rot
+                        * Matrix3::from_diagonal(&body.inertia.map(f64::sqrt))
+                        * rot.transpose();
+                    let er = sq * er;
+                    for a in 0..3 {
+                        proj += v[6 * b + a] * ep[a] + v[6 * b + 3 + a] * er[a];
+                    }
+                }
+                z -= POSTURE_GAIN * proj * v;
+            }
+            let mut x = DVector::zeros(18);
+            for b in 0..3 {
+                let (sl, ref ia) = scales[b];
+                for a in 0..3 {
+                    x[6 * b + a] = sl * z[6 * b + a];
+                }
+                let w = ia * Vector3::new(z[6 * b + 3], z[6 * b + 4], z[6 * b + 5]);
+                x.fixed_rows_mut::<3>(6 * b + 3).copy_from(&w);
+            }
             for b in 0..3 {
                 let body = &mut st.bodies[3 * f + b];
                 body.v = Vector3::new(x[6 * b], x[6 * b + 1], x[6 * b + 2]);
@@ -92,9 +179,15 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
             }
         }
         states.push(st.bodies.clone());
+        residuals.push(step_residual);
         // Roll the contacts and move the phalanges over one period.
         sys.geometries(&st, &mut geoms);
-        for ((c, gm), co) in hand.connections.iter().zip(&geoms).zip(st.coords.iter_mut()) {
+        for ((c, gm), co) in hand
+            .connections
+            .iter()
+            .zip(&geoms)
+            .zip(st.coords.iter_mut())
+        {
             contact::advance(c.kind, gm, co, dt);
         }
         for b in st.bodies.iter_mut().take(3 * nf) {
@@ -121,5 +214,38 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                 .collect()
         })
         .collect();
-    Ok(Reference { dt, states, acc, max_residual })
+    Ok(Reference {
+        dt,
+        states,
+        acc,
+        max_residual,
+        residuals,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::hand::Hand;
+
+    #[test]
+    fn reference_stays_on_the_contact_manifold() {
+        let hand = Hand::default_hand();
+        let sys = System::new(hand.clone());
+        let st = sys.initial_state();
+        let traj = Ellipse {
+            spec: hand.spec.trajectory.clone(),
+            start: st.bodies[hand.object].position(),
+        };
+        let r = build(&sys, &traj, 300, 1e-3).unwrap();
+        // The first 0.3 s; over the full 3 s the residual of fingers 2 and 3 reaches 1.7e-3
+        // (see the module notes).
+        assert!(
+            r.states
+                .iter()
+                .flatten()
+                .all(|b| b.v.iter().chain(b.w.iter()).all(|x| x.is_finite()))
+        );
+        assert!(r.max_residual < 1e-5, "{}", r.max_residual);
+    }
 }

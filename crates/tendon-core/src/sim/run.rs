@@ -27,11 +27,18 @@ pub struct SimOptions {
     pub duration: f64,
     /// Tracking statistics ignore the first `settle` seconds (0.5 s).
     pub settle: f64,
+    /// Before t = 0 the controller holds the initial pose this long (s, unlogged) so that the
+    /// penalty springs and tendons start loaded (0.1 s).
+    pub preload: f64,
 }
 
 impl Default for SimOptions {
     fn default() -> Self {
-        SimOptions { duration: 3.0, settle: 0.5 }
+        SimOptions {
+            duration: 3.0,
+            settle: 0.5,
+            preload: 0.1,
+        }
     }
 }
 
@@ -125,8 +132,10 @@ pub struct Summary {
     pub free_parameters: usize,
     /// Mean commanded tension of the flexors 1 and 3 of the last finger (N).
     pub flexor_mean: f64,
-    /// Mean commanded tension of its tendons 2, 4-8 (N).
+    /// Mean commanded tension of its antagonists 2, 4, 6, 7, 8 (N).
     pub antagonist_mean: f64,
+    /// Mean commanded tension of its proximal flexor 5 (N).
+    pub tendon5_mean: f64,
     /// Deepest penetration of any contact (m).
     pub max_penetration_m: f64,
     /// Largest constraint residual of the reference (33) (m or rad).
@@ -150,10 +159,25 @@ pub struct SimResult {
 
 /// Runs the simulation of `hand` for `opts.duration` seconds.
 pub fn simulate(hand: &Hand, opts: &SimOptions) -> Result<SimResult> {
+    simulate_with_progress(hand, opts, &mut |_, _| {})
+}
+
+/// [`simulate`], calling `progress(done, total)` after every control step.
+pub fn simulate_with_progress(
+    hand: &Hand,
+    opts: &SimOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<SimResult> {
     if !(opts.duration.is_finite() && opts.duration > 0.0 && opts.duration <= 600.0) {
         return Err(TendonError::InvalidArgument(format!(
             "duration must be in (0, 600] s, got {}",
             opts.duration
+        )));
+    }
+    if !(opts.preload.is_finite() && opts.preload >= 0.0 && opts.settle.is_finite()) {
+        return Err(TendonError::InvalidArgument(format!(
+            "preload must be ≥ 0 s and settle finite, got {} and {}",
+            opts.preload, opts.settle
         )));
     }
     let start = Instant::now();
@@ -164,16 +188,40 @@ pub fn simulate(hand: &Hand, opts: &SimOptions) -> Result<SimResult> {
     let h = dt / sub as f64;
     let steps = (opts.duration / dt).round() as usize;
     let mut st: State = sys.initial_state();
-    let traj = Ellipse { spec: spec.trajectory.clone(), start: st.bodies[hand.object].position() };
+    let k_t = spec.tendons.stiffness;
+    let traj = Ellipse {
+        spec: spec.trajectory.clone(),
+        start: st.bodies[hand.object].position(),
+    };
     let reference: Reference = reference::build(&sys, &traj, steps, dt)?;
     let mut ctl = Controller::new(&sys, &st)?;
     let mut sc = sys.scratch();
+    // Load the springs first: hold the initial pose (zero reference velocity and acceleration)
+    // for `opts.preload` seconds, unlogged, so that t = 0 starts from the loaded grasp.
+    let hold = Reference {
+        dt,
+        states: vec![reference.states[0].clone()],
+        acc: vec![vec![[Vector3::zeros(); 2]; sys.bodies()]],
+        max_residual: 0.0,
+        residuals: vec![0.0],
+    };
+    for _ in 0..(opts.preload / dt).round() as usize {
+        let sol = ctl.step(&sys, &st, &hold, 0)?;
+        for (j, &t) in sol.tensions.iter().enumerate() {
+            st.rest[j] = sys.tendon_length(&st, j) - t / k_t;
+        }
+        for _ in 0..sub {
+            sys.step(&mut st, &mut sc, h);
+        }
+    }
     let mut records = Vec::with_capacity(steps);
     let mut frames = Vec::with_capacity(steps + 1);
-    frames.push(Frame { t: 0.0, poses: st.bodies.iter().map(|b| b.pose).collect() });
+    frames.push(Frame {
+        t: 0.0,
+        poses: st.bodies.iter().map(|b| b.pose).collect(),
+    });
     let (mut solve_total, mut solve_max) = (0.0f64, 0.0f64);
     let mut max_pen: f64 = 0.0;
-    let k_t = spec.tendons.stiffness;
     let obj = hand.object;
     for k in 0..steps {
         let t0 = Instant::now();
@@ -182,11 +230,15 @@ pub fn simulate(hand: &Hand, opts: &SimOptions) -> Result<SimResult> {
         solve_total += el;
         solve_max = solve_max.max(el);
         if sol.fbar.iter().any(|v| !v.is_finite()) {
-            return Err(TendonError::Solver(format!("non-finite tensions at t = {:.4} s", k as f64 * dt)));
+            return Err(TendonError::Solver(format!(
+                "non-finite tensions at t = {:.4} s",
+                k as f64 * dt
+            )));
         }
         let tensions = sol.tensions.clone();
         let commanded = sol.fbar[..sys.s].to_vec();
-        let (status, iterations, cost, msc) = (sol.status.name(), sol.iterations, sol.cost, sol.max_sigma);
+        let (status, iterations, cost, msc) =
+            (sol.status.name(), sol.iterations, sol.cost, sol.max_sigma);
         for (j, &t) in tensions.iter().enumerate() {
             st.rest[j] = sys.tendon_length(&st, j) - t / k_t;
         }
@@ -209,7 +261,10 @@ pub fn simulate(hand: &Hand, opts: &SimOptions) -> Result<SimResult> {
         }
         let ob = &st.bodies[obj];
         if !ob.position().iter().all(|v| v.is_finite()) {
-            return Err(TendonError::Solver(format!("the simulation diverged at t = {:.4} s", (k + 1) as f64 * dt)));
+            return Err(TendonError::Solver(format!(
+                "the simulation diverged at t = {:.4} s",
+                (k + 1) as f64 * dt
+            )));
         }
         let t = (k + 1) as f64 * dt;
         records.push(StepRecord {
@@ -231,11 +286,32 @@ pub fn simulate(hand: &Hand, opts: &SimOptions) -> Result<SimResult> {
             cost,
             max_sigma_commanded: msc,
         });
-        frames.push(Frame { t, poses: st.bodies.iter().map(|b| b.pose).collect() });
+        frames.push(Frame {
+            t,
+            poses: st.bodies.iter().map(|b| b.pose).collect(),
+        });
+        progress(k + 1, steps);
     }
     let wall = start.elapsed().as_secs_f64();
-    let summary = summarize(hand, &records, opts, wall, solve_total, solve_max, ctl.free(), max_pen, &reference, sub);
-    Ok(SimResult { hand: hand.clone(), offsets: sys.offsets.clone(), records, frames, summary })
+    let summary = summarize(
+        hand,
+        &records,
+        opts,
+        wall,
+        solve_total,
+        solve_max,
+        ctl.free(),
+        max_pen,
+        &reference,
+        sub,
+    );
+    Ok(SimResult {
+        hand: hand.clone(),
+        offsets: sys.offsets.clone(),
+        records,
+        frames,
+        summary,
+    })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -251,9 +327,20 @@ fn summarize(
     reference: &Reference,
     sub: usize,
 ) -> Summary {
-    let err: Vec<(f64, f64)> = records.iter().map(|r| (r.t, (r.position - r.reference).norm())).collect();
-    let late: Vec<f64> = err.iter().filter(|(t, _)| *t > opts.settle).map(|e| e.1).collect();
-    let rms = if late.is_empty() { f64::NAN } else { (late.iter().map(|e| e * e).sum::<f64>() / late.len() as f64).sqrt() };
+    let err: Vec<(f64, f64)> = records
+        .iter()
+        .map(|r| (r.t, (r.position - r.reference).norm()))
+        .collect();
+    let late: Vec<f64> = err
+        .iter()
+        .filter(|(t, _)| *t > opts.settle)
+        .map(|e| e.1)
+        .collect();
+    let rms = if late.is_empty() {
+        f64::NAN
+    } else {
+        (late.iter().map(|e| e * e).sum::<f64>() / late.len() as f64).sqrt()
+    };
     let spec = &hand.spec.tendons;
     let mut max_sigma = f64::NEG_INFINITY;
     let mut min_tension = f64::INFINITY;
@@ -268,7 +355,10 @@ fn summarize(
     }
     let last = 8 * (hand.spec.finger.count - 1);
     let mean = |idx: &[usize]| -> f64 {
-        records.iter().map(|r| idx.iter().map(|&j| r.tensions[last + j]).sum::<f64>() / idx.len() as f64).sum::<f64>()
+        records
+            .iter()
+            .map(|r| idx.iter().map(|&j| r.tensions[last + j]).sum::<f64>() / idx.len() as f64)
+            .sum::<f64>()
             / records.len() as f64
     };
     let count = |s: &str| records.iter().filter(|r| r.status == s).count();
@@ -281,18 +371,23 @@ fn summarize(
         tracking_max_all_m: err.iter().map(|e| e.1).fold(0.0, f64::max),
         min_tension,
         max_sigma,
-        max_sigma_commanded: records.iter().map(|r| r.max_sigma_commanded).fold(f64::NEG_INFINITY, f64::max),
+        max_sigma_commanded: records
+            .iter()
+            .map(|r| r.max_sigma_commanded)
+            .fold(f64::NEG_INFINITY, f64::max),
         real_time_factor: opts.duration / wall,
         wall_time_s: wall,
         control_time_mean_us: solve_total / records.len() as f64,
         control_time_max_us: solve_max,
-        iterations_mean: records.iter().map(|r| r.iterations as f64).sum::<f64>() / records.len() as f64,
+        iterations_mean: records.iter().map(|r| r.iterations as f64).sum::<f64>()
+            / records.len() as f64,
         converged_steps: count("converged"),
         iteration_cap_steps: count("iteration_cap"),
         infeasible_steps: count("infeasible"),
         free_parameters: free,
         flexor_mean: mean(&[0, 2]),
-        antagonist_mean: mean(&[1, 3, 4, 5, 6, 7]),
+        antagonist_mean: mean(&[1, 3, 5, 6, 7]),
+        tendon5_mean: mean(&[4]),
         max_penetration_m: max_pen,
         reference_residual: reference.max_residual,
     }

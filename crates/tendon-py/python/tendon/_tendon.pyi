@@ -211,4 +211,14 @@ def analyze_model(
     model: Dict[str, Any], configuration: Optional[VectorLike] = None
 ) -> Dict[str, Any]:
     """gbar, kbar, stiffness_map, right_inverse, basis (E), internal (N(Ḡ)), rank, contacts, tendons, gamma."""
+# --- simulate (hand simulation of Gabiccini et al., section VI) ---
+def simulate_hand(
+    hand: Optional[str] = None,
+    hand_toml: Optional[str] = None,
+    duration: float = 3.0,
+    out: Optional[str] = None,
+    viz_every: int = 10,
+) -> Dict[str, Any]:
+    """Simulate the three-finger hand; numpy arrays of time, object pose, reference, tensions,
+    contact forces and Table I values, plus the JSON summary (see the Rust docs)."""
     ...
