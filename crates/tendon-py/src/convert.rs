@@ -1,7 +1,7 @@
 //! Conversions between Python values (numpy arrays, nested lists) and core types, and the error
 //! mapping: every `TendonError` becomes `ValueError` with the same message as the CLI's.
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use tendon_core::{StructureMatrix, TendonError};
@@ -16,12 +16,12 @@ pub fn matrix_rows(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<f64>>> {
     if let Ok(arr) = obj.extract::<PyReadonlyArrayDyn<'_, f64>>() {
         return array_rows(&arr);
     }
-    if let Ok(np) = obj.py().import("numpy") {
-        if obj.is_instance(&np.getattr("ndarray")?)? {
-            let as_f64 = np.call_method1("asarray", (obj, "float64"))?;
-            let arr = as_f64.extract::<PyReadonlyArrayDyn<'_, f64>>()?;
-            return array_rows(&arr);
-        }
+    if let Ok(np) = obj.py().import("numpy")
+        && obj.is_instance(&np.getattr("ndarray")?)?
+    {
+        let as_f64 = np.call_method1("asarray", (obj, "float64"))?;
+        let arr = as_f64.extract::<PyReadonlyArrayDyn<'_, f64>>()?;
+        return array_rows(&arr);
     }
     obj.extract::<Vec<Vec<f64>>>().map_err(|_| {
         PyValueError::new_err("expected a 2-D numpy array or a list of rows of numbers")
@@ -50,10 +50,10 @@ pub fn structure_matrix(obj: &Bound<'_, PyAny>) -> PyResult<StructureMatrix> {
 
 /// Reads a 1-D float vector from a numpy array or a sequence.
 pub fn vector(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
-    if let Ok(arr) = obj.extract::<PyReadonlyArrayDyn<'_, f64>>() {
-        if arr.shape().len() == 1 {
-            return Ok(arr.as_array().iter().copied().collect());
-        }
+    if let Ok(arr) = obj.extract::<PyReadonlyArrayDyn<'_, f64>>()
+        && arr.shape().len() == 1
+    {
+        return Ok(arr.as_array().iter().copied().collect());
     }
     obj.extract::<Vec<f64>>()
         .map_err(|_| PyValueError::new_err("expected a 1-D array or a sequence of numbers"))

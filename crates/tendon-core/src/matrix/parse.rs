@@ -193,9 +193,18 @@ mod tests {
         let e = parse_str("1 x\n", "h").unwrap_err();
         assert!(e.to_string().starts_with("h:1: 'x'"));
         let e = parse_str("  \n# only a comment\n", "e").unwrap_err();
-        assert_eq!(parse_str("-0\n+-\n", "s").unwrap().to_rows(), vec![vec![-1.0, 0.0], vec![1.0, -1.0]]);
-        assert_eq!(parse_str("+ - 0\n", "s").unwrap().to_rows(), vec![vec![1.0, -1.0, 0.0]]);
-        assert_eq!(parse_str("-1 0\n", "s").unwrap().to_rows(), vec![vec![-1.0, 0.0]]);
+        assert_eq!(
+            parse_str("-0\n+-\n", "s").unwrap().to_rows(),
+            vec![vec![-1.0, 0.0], vec![1.0, -1.0]]
+        );
+        assert_eq!(
+            parse_str("+ - 0\n", "s").unwrap().to_rows(),
+            vec![vec![1.0, -1.0, 0.0]]
+        );
+        assert_eq!(
+            parse_str("-1 0\n", "s").unwrap().to_rows(),
+            vec![vec![-1.0, 0.0]]
+        );
         assert!(matches!(e, TendonError::Empty { .. }));
         let e = parse_str("1 2\n", "n")
             .unwrap()
