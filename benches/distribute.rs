@@ -3,28 +3,12 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use tendon_core::StructureMatrix;
 use tendon_core::inverse::{self, Options, RealtimeDistributor};
-
-/// Ludvig (34): the feasible n×(n+1) structure with h ∝ (1, 1, 2, …, 2ⁿ⁻¹).
-fn structure_34(n: usize) -> StructureMatrix {
-    let rows: Vec<Vec<f64>> = (0..=n)
-        .map(|j| {
-            (0..n)
-                .map(|i| match j.cmp(&(i + 1)) {
-                    std::cmp::Ordering::Less => 1.0,
-                    std::cmp::Ordering::Equal => -1.0,
-                    std::cmp::Ordering::Greater => 0.0,
-                })
-                .collect()
-        })
-        .collect();
-    StructureMatrix::from_rows(&rows).expect("valid")
-}
+use tendon_core::{NormalizedMatrix, StructureMatrix};
 
 fn bench(c: &mut Criterion) {
     for n in [3usize, 6] {
-        let a = structure_34(n);
+        let a = StructureMatrix::from(&NormalizedMatrix::family_34(n).expect("n >= 1"));
         let tau: Vec<f64> = (0..n).map(|i| 0.3 - 0.17 * i as f64).collect();
         let mut rt = RealtimeDistributor::new(&a, 0.1, None).expect("feasible");
         let mut out = vec![0.0; n + 1];

@@ -16,22 +16,6 @@ fn random_normalized(rng: &mut StdRng, m: usize, n: usize) -> NormalizedMatrix {
     NormalizedMatrix::new(m, n, entries).unwrap()
 }
 
-/// Ludvig eq (34): Aᵀ has row i = (1, …, 1, −1, 0, …, 0) with i ones; A is (n+1)×n.
-fn family34(n: usize) -> NormalizedMatrix {
-    let rows: Vec<Vec<i8>> = (0..=n)
-        .map(|k| {
-            (0..n)
-                .map(|i| match k.cmp(&(i + 1)) {
-                    std::cmp::Ordering::Less => 1,
-                    std::cmp::Ordering::Equal => -1,
-                    std::cmp::Ordering::Greater => 0,
-                })
-                .collect()
-        })
-        .collect();
-    NormalizedMatrix::from_rows(&rows).unwrap()
-}
-
 /// Table path vs general exact path (no table) on 100000 random normalized matrices, n ≤ 5,
 /// with m from 1 to 2n + 2, plus the certificate property A d ≥ 0 of every infeasible verdict.
 #[test]
@@ -117,7 +101,7 @@ fn paper_examples_exact() {
         "eq (8)"
     );
     for n in 1..=7 {
-        let a = family34(n);
+        let a = NormalizedMatrix::family_34(n).unwrap();
         assert!(is_feasible_exact(&a).unwrap(), "eq (34), n = {n}");
         // Removing any tendon of an (n+1)-tendon structure breaks it (Lemma 8).
         for skip in 0..=n {
@@ -218,7 +202,7 @@ fn bundled_examples() {
 #[test]
 fn paper_families() {
     for n in 1..=6usize {
-        let r = check(&structure(&family34(n))).unwrap();
+        let r = check(&structure(&NormalizedMatrix::family_34(n).unwrap())).unwrap();
         assert!(r.feasible, "(34) n = {n}");
         let top = 2f64.powi(n as i32 - 1);
         let expected: Vec<f64> = (0..=n)

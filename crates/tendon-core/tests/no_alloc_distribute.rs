@@ -3,8 +3,8 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
-use tendon_core::StructureMatrix;
 use tendon_core::inverse::RealtimeDistributor;
+use tendon_core::{NormalizedMatrix, StructureMatrix};
 
 struct Counting;
 
@@ -31,18 +31,7 @@ static GLOBAL: Counting = Counting;
 fn realtime_distribute_does_not_allocate() {
     // Ludvig (34) for n = 6: a feasible 6×7 structure.
     let n = 6;
-    let rows: Vec<Vec<f64>> = (0..=n)
-        .map(|j| {
-            (0..n)
-                .map(|i| match j.cmp(&(i + 1)) {
-                    std::cmp::Ordering::Less => 1.0,
-                    std::cmp::Ordering::Equal => -1.0,
-                    std::cmp::Ordering::Greater => 0.0,
-                })
-                .collect()
-        })
-        .collect();
-    let a = StructureMatrix::from_rows(&rows).unwrap();
+    let a = StructureMatrix::from(&NormalizedMatrix::family_34(n).unwrap());
     let mut rt = RealtimeDistributor::new(&a, 0.1, Some(1e6)).unwrap();
     let mut out = [0.0; 7];
     let mut tau = [0.0; 6];

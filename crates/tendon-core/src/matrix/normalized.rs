@@ -53,6 +53,24 @@ impl NormalizedMatrix {
         Self::new(rows.len(), n, rows.concat())
     }
 
+    /// Ludvig's feasible n×(n+1) structure (eq 34), stored as A ((n+1)×n): row 0 is all +1 and row
+    /// k ≥ 1 is +1 on joints k+1..n, −1 on joint k, 0 before it. Its positive null vector is
+    /// h ∝ (1, 1, 2, 4, …, 2ⁿ⁻¹) (eq 35 with the leading 1 restored).
+    pub fn family_34(n: usize) -> Result<Self> {
+        let rows: Vec<Vec<i8>> = (0..=n)
+            .map(|k| {
+                (0..n)
+                    .map(|i| match k.cmp(&(i + 1)) {
+                        std::cmp::Ordering::Less => 1,
+                        std::cmp::Ordering::Equal => -1,
+                        std::cmp::Ordering::Greater => 0,
+                    })
+                    .collect()
+            })
+            .collect();
+        Self::from_rows(&rows)
+    }
+
     /// Number of tendons (rows).
     pub fn m(&self) -> usize {
         self.m
