@@ -3,6 +3,13 @@
 //! along a slowly varying sequence of particular solutions (a 1 kHz control loop), cold, and the
 //! clarabel max-margin SOCP on the same instances as the baseline.
 //!
+//! `cold_hand` calls `solve(.., warm_start = false)`: nothing is carried over from earlier calls
+//! (the optimizer computes its phase-1 least-squares start from the call's f̄_p and E, and the
+//! Hessian factor is rebuilt), so each call is a full solve from scratch, like each clarabel call,
+//! which builds and solves the SOCP of `max_margin` (margin.rs) from the same f̄_p and E. The
+//! optimizers are built once per instance (`TensionOptimizer::new` is the setup of a real-time
+//! component, done once per hand), as is the instance data for both sides.
+//!
 //! Two groups measure the same functions: `tension` in wall-clock time (criterion's default) and
 //! `tension_cpu` in the CPU time of the benchmarking thread (`clock_gettime(CLOCK_THREAD_CPUTIME_ID)`),
 //! which is what a solve costs when the machine is shared by other jobs.

@@ -6,6 +6,12 @@
 //! backtracking, a Cholesky factorization of the analytic Hessian (with a small Levenberg
 //! shift when it is singular, e.g. for columns of E that move only unconstrained components),
 //! and the Newton decrement as stopping test.
+//!
+//! A cold solve starts from a phase-1 point rather than y = 0: the weighted least-squares fit
+//! of f̄_p + E y to a central point of every constraint's range (one e × e factorization, about
+//! the price of one Newton step). From y = 0 the iteration first spends many steps in the steep
+//! quadratic exterior branch of (28); from the central fit it needs about a third of the steps on
+//! hand-sized instances (bench `tension`).
 
 use super::barrier::Barrier;
 use super::constraints::{Contact, MAX_LOCAL, Tendon};
@@ -108,8 +114,9 @@ pub struct TensionSolution {
     pub status: Status,
     /// Newton steps taken.
     pub iterations: usize,
-    /// Hessian evaluations and factorizations (≤ iterations + 1; a warm start may reuse the
-    /// previous solve's factor and evaluate none).
+    /// Hessian evaluations and factorizations of the Newton iteration (≤ iterations + 1; a warm
+    /// start may reuse the previous solve's factor and evaluate none). The one factorization of
+    /// the cold start's least-squares fit is not counted.
     pub hessians: usize,
     /// Cost V(y) of (30) at the returned y.
     pub cost: f64,
@@ -152,9 +159,10 @@ pub struct TensionSolution {
 /// let sol = opt.solve(&[1.0, 2.0], basis.as_view(), false)?;
 /// assert_eq!(sol.status, Status::Converged);
 /// assert!(sol.max_sigma < 0.0 && sol.fbar[0] > 0.5 && sol.fbar[0] < 5.0);
-/// // Next control step: a slightly different particular solution, warm-started.
+/// // Next control step: a slightly different particular solution, warm-started: a few cheap
+/// // steps with the previous solve's Hessian factor, no new Hessian.
 /// let sol = opt.solve(&[1.01, 2.0], basis.as_view(), true)?;
-/// assert!(sol.iterations <= 3);
+/// assert!(sol.iterations <= 4 && sol.hessians == 0);
 /// # Ok::<(), tendon_core::TendonError>(())
 /// ```
 #[derive(Debug, Clone)]
@@ -182,6 +190,10 @@ pub struct TensionOptimizer {
     /// (t, φ(t)) of the last `phi` evaluation.
     phi_at: Option<(f64, f64)>,
     tmp: DMatrix<f64>,
+    /// Target f̄ of the cold start (a central point of every constraint's range, zero on
+    /// unconstrained rows) and its least-squares weights (zero on unconstrained rows).
+    center: Vec<f64>,
+    center_w: Vec<f64>,
     has_previous: bool,
     /// The next warm start uses the y given by [`TensionOptimizer::set_warm_start`] as is.
     given_y: bool,
@@ -216,7 +228,10 @@ impl TensionOptimizer {
             .map(|rows| DMatrix::from_fn(rows.len(), layout.tendons.len(), |i, j| rows[i][j]));
         let constraints = layout.constraints();
         let m = constraints.len();
+        let (center, center_w) = central_target(layout);
         Ok(TensionOptimizer {
+            center,
+            center_w,
             settings,
             barrier: Barrier::new(layout.kappa),
             eps: settings.smoothing * layout.kappa,
@@ -301,7 +316,9 @@ impl TensionOptimizer {
 
     /// Minimizes V(y) of (30) for f̄ = f̄_p + E y. `particular` is f̄_p (length s + r, e.g.
     /// Ḡ_K̄^R F^B of (21)); `basis` is E ((s + r) × e, any strides). With `warm_start` the
-    /// iteration starts from the previous solution (see [`WarmStartMode`]); otherwise from y = 0.
+    /// iteration starts from the previous solution (see [`WarmStartMode`]); otherwise from the
+    /// weighted least-squares fit of f̄_p + E y to a central point of the constraints (a phase-1
+    /// point computed from this call's data only; see [`TensionOptimizer`]).
     /// Performs no heap allocation (except to build an error on bad input).
     pub fn solve(
         &mut self,
@@ -358,7 +375,7 @@ impl TensionOptimizer {
     fn run(&mut self, warm_start: bool) {
         let warm = warm_start && self.has_previous;
         if !warm {
-            self.solution.y.fill(0.0);
+            self.cold_start();
         } else if self.settings.warm_start_mode == WarmStartMode::Forces && !self.given_y {
             self.project_previous_forces();
         }
@@ -368,6 +385,50 @@ impl TensionOptimizer {
         self.given_y = false;
         self.run_newton(reuse);
         self.has_previous = true;
+    }
+
+    /// The cold-start y: the weighted least-squares fit of f̄_p + E y to a central point of every
+    /// constraint's range, y = (EᵀWE)⁻¹ EᵀW (c − f̄_p) (uses the Hessian buffers as scratch).
+    fn cold_start(&mut self) {
+        let (n, e) = (self.layout.dim, self.layout.free);
+        self.solution.y.fill(0.0);
+        if e == 0 {
+            return;
+        }
+        let et = self.et.as_slice();
+        let h = self.hess.as_mut_slice();
+        h.fill(0.0);
+        self.grad.fill(0.0);
+        let tmp = self.tmp.as_mut_slice();
+        let mut rows: [&[f64]; MAX_LOCAL] = [&[]; MAX_LOCAL];
+        let mut k = 0;
+        for i in 0..n {
+            let w = self.center_w[i];
+            if w == 0.0 {
+                continue;
+            }
+            let row = &et[i * e..(i + 1) * e];
+            // grad = −EᵀW(c − f̄_p), so that the back solve gives y.
+            axpy(
+                -w * (self.center[i] - self.particular[i]),
+                row,
+                &mut self.grad,
+            );
+            for (c, r) in tmp[k * e..(k + 1) * e].iter_mut().zip(row) {
+                *c = w * r;
+            }
+            rows[k] = row;
+            k += 1;
+            if k == MAX_LOCAL {
+                add_block(h, e, &rows, tmp, self.simd);
+                k = 0;
+            }
+        }
+        add_block(h, e, &rows[..k], tmp, self.simd);
+        self.factor();
+        self.back_solve();
+        self.solution.y.copy_from_slice(&self.step);
+        self.factor_valid = false;
     }
 
     /// y = (EᵀE)⁻¹ Eᵀ (f̄_prev − f̄_p): the parameters of the point of the new affine set nearest to
@@ -780,6 +841,55 @@ impl TensionOptimizer {
     }
 }
 
+/// Half-width of the cold-start target's tangential force, as a fraction of the cone's reach μ f_z.
+const TANGENTIAL_REACH: f64 = 0.3;
+/// Half-width of the cold-start target's torsional moment, as a fraction of the cone's reach
+/// (1 − α) f_z / β at zero tangential force.
+const TORSION_REACH: f64 = 0.1;
+
+/// The target point and weights of the cold start (a phase-1 point for the Newton iteration):
+/// for each contact the normal force f_z halfway between f_min and f_max and zero tangential
+/// force and moment; for each tendon the middle of [t_min, t_max]. The weights are the inverse
+/// squared half-widths of the admissible ranges, so that tight ranges count most: f_max − f_min
+/// and t_max − t_min halved (an unbounded side gets 20κ beyond the bound), and for the friction
+/// cone fractions ([`TANGENTIAL_REACH`], [`TORSION_REACH`]) of how far the tangential force and
+/// the moment can go at f_z, so that the fit stays well inside the cone. Unconstrained rows get
+/// weight zero. On the hand-sized synthetic family this start takes about a third of the Newton
+/// steps that y = 0 does.
+fn central_target(layout: &ProblemLayout) -> (Vec<f64>, Vec<f64>) {
+    let n = layout.dim;
+    let kappa = layout.kappa;
+    let (mut c, mut w) = (vec![0.0; n], vec![0.0; n]);
+    let mid = |lo: f64, hi: Option<f64>| match hi {
+        Some(hi) if hi > lo => (0.5 * (lo + hi), 0.5 * (hi - lo)),
+        _ => (lo + 20.0 * kappa, 20.0 * kappa),
+    };
+    for spec in &layout.contacts {
+        let (z, hz) = mid(spec.f_min, spec.f_max);
+        let iz = if spec.index.len() == 1 { 0 } else { 2 };
+        c[spec.index[iz]] = z;
+        w[spec.index[iz]] = 1.0 / (hz * hz);
+        if spec.index.len() >= 3 {
+            let ht = (TANGENTIAL_REACH * spec.mu * z.abs()).max(kappa);
+            for &i in &spec.index[..2] {
+                w[i] = 1.0 / (ht * ht);
+            }
+        }
+        if spec.index.len() == 4 {
+            let alpha = 1.0 / (1.0 + spec.mu * spec.mu).sqrt();
+            let beta = spec.torsion.unwrap_or(1.0 / spec.mu);
+            let hm = (TORSION_REACH * (1.0 - alpha) * z.abs() / beta).max(kappa);
+            w[spec.index[3]] = 1.0 / (hm * hm);
+        }
+    }
+    for spec in &layout.tendons {
+        let (t, ht) = mid(spec.t_min, spec.t_max);
+        c[spec.index] = t;
+        w[spec.index] = 1.0 / (ht * ht);
+    }
+    (c, w)
+}
+
 fn check_len(what: &str, expected: usize, found: usize) -> Result<()> {
     if expected == found {
         Ok(())
@@ -792,9 +902,27 @@ fn check_len(what: &str, expected: usize, found: usize) -> Result<()> {
     }
 }
 
+/// Σ aᵢbᵢ over the shorter length, with four independent partial sums: a single running sum
+/// is bound by the latency of the floating-point add (one term per four cycles or so), which made
+/// the short products of the Cholesky factorization, the triangular solves and E·Δy slow.
 #[inline]
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    let mut acc = [0.0; 4];
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 #[inline]
@@ -888,10 +1016,14 @@ fn add_outer_lower<const K: usize, const FMA: bool>(
         if bj.iter().all(|v| *v == 0.0) {
             continue;
         }
-        // The whole column (both triangles): fixed-length loops vectorize without remainders
-        // that a triangle's varying lengths would leave; the Cholesky reads the lower half.
-        let col = &mut h[j * e..(j + 1) * e];
-        let ar: [&[f64]; K] = std::array::from_fn(|r| &a[r][..e]);
+        // The lower triangle from the row j rounded down to a multiple of four (the Cholesky
+        // reads only the lower half): whole vectors from an aligned start, half the work of
+        // full columns.
+        let start = j & !3;
+        let len = e - start;
+        let col = &mut h[j * e + start..(j + 1) * e];
+        let ar: [&[f64]; K] = std::array::from_fn(|r| &a[r][start..e]);
+        let col = &mut col[..len];
         for (idx, hv) in col.iter_mut().enumerate() {
             let mut acc = 0.0;
             for r in 0..K {

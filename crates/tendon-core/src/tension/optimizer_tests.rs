@@ -221,3 +221,30 @@ fn bad_dimensions_are_errors() {
     bad.kappa = -1.0;
     assert!(TensionOptimizer::new(&bad, Settings::default()).is_err());
 }
+
+#[test]
+fn cold_start_saves_newton_steps_and_finds_the_same_minimizer() {
+    // The least-squares phase-1 point against y = 0 (given as a warm start) on hand-sized
+    // instances: the same minimizer, in well under two thirds of the Newton steps.
+    let (mut central, mut zero) = (0, 0);
+    for seed in 0..12u64 {
+        let (layout, p, basis) = instance(&Shape::hand(), seed);
+        let mut opt = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+        let cold = opt.solve(&p, basis.as_view(), false).unwrap().clone();
+        assert_eq!(cold.status, Status::Converged, "seed {seed}");
+        opt.reset();
+        opt.set_warm_start(&vec![0.0; layout.free]).unwrap();
+        let from_zero = opt.solve(&p, basis.as_view(), true).unwrap();
+        assert_eq!(from_zero.status, Status::Converged, "seed {seed}");
+        assert!(
+            (cold.cost - from_zero.cost).abs() <= 1e-9 * cold.cost,
+            "seed {seed}"
+        );
+        central += cold.iterations;
+        zero += from_zero.iterations;
+    }
+    assert!(
+        3 * central < 2 * zero,
+        "cold start took {central} Newton steps, y = 0 took {zero}"
+    );
+}
