@@ -336,13 +336,12 @@ impl TensionOptimizer {
                 particular[i]
             )));
         }
-        if basis.iter().any(|v| !v.is_finite()) {
+        if !self.load_basis(basis) {
             return Err(TendonError::InvalidArgument(
                 "the basis E has a non-finite entry".into(),
             ));
         }
         self.particular.copy_from_slice(particular);
-        self.et.tr_copy_from(&basis);
         self.run(warm_start);
         Ok(&self.solution)
     }
@@ -367,9 +366,27 @@ impl TensionOptimizer {
             )));
         }
         distribution.particular_into(wrench, &mut self.particular)?;
-        self.et.tr_copy_from(&distribution.basis);
+        self.load_basis(distribution.basis.as_view());
         self.run(warm_start);
         Ok(&self.solution)
+    }
+
+    /// Copies E into `et` (Eᵀ) and tells whether every entry is finite: one pass over columns
+    /// (nalgebra's strided element iterator and `tr_copy_from` cost several cycles per entry,
+    /// a fifth of a warm solve).
+    fn load_basis(&mut self, basis: DMatrixView<'_, f64>) -> bool {
+        let (n, e) = (self.layout.dim, self.layout.free);
+        let et = self.et.as_mut_slice();
+        let mut finite = true;
+        for j in 0..e {
+            let col = basis.column(j);
+            for i in 0..n {
+                let v = col[i];
+                finite &= v.is_finite();
+                et[i * e + j] = v;
+            }
+        }
+        finite
     }
 
     fn run(&mut self, warm_start: bool) {
@@ -466,13 +483,17 @@ impl TensionOptimizer {
     }
 
     fn run_newton(&mut self, reuse: bool) {
-        let (n, e) = (self.layout.dim, self.layout.free);
+        let e = self.layout.free;
         {
             let y = &self.solution.y;
-            let et = self.et.as_slice();
-            for i in 0..n {
-                self.solution.fbar[i] = self.particular[i] + dot(&et[i * e..(i + 1) * e], y);
-            }
+            mul_e(
+                self.et.as_slice(),
+                e,
+                y,
+                Some(&self.particular),
+                &mut self.solution.fbar,
+                self.simd,
+            );
         }
         let mut converged = false;
         let mut iterations = 0;
@@ -499,10 +520,14 @@ impl TensionOptimizer {
             if iterations >= self.settings.max_iterations {
                 break;
             }
-            let et = self.et.as_slice();
-            for i in 0..n {
-                self.dir[i] = dot(&et[i * e..(i + 1) * e], &self.step);
-            }
+            mul_e(
+                self.et.as_slice(),
+                e,
+                &self.step,
+                None,
+                &mut self.dir,
+                self.simd,
+            );
             // The damping ζ of (32): t minimizes φ(t) = V(y + tΔy) along the Newton direction.
             let step = if decrement.is_finite() && decrement > 0.0 {
                 self.line_search(cost, decrement)
@@ -560,13 +585,13 @@ impl TensionOptimizer {
     /// grad = Eᵀ gfull.
     fn gradient_from_full(&mut self) {
         let e = self.layout.free;
-        let et = self.et.as_slice();
-        self.grad.fill(0.0);
-        for (i, &gi) in self.gfull.iter().enumerate() {
-            if gi != 0.0 {
-                axpy(gi, &et[i * e..(i + 1) * e], &mut self.grad);
-            }
-        }
+        mul_et(
+            self.et.as_slice(),
+            e,
+            &self.gfull,
+            &mut self.grad,
+            self.simd,
+        );
     }
 
     /// The stopping test λ²/2 ≤ tolerance · V.
@@ -749,7 +774,13 @@ impl TensionOptimizer {
         let base = if maxdiag > 0.0 { maxdiag } else { 1.0 };
         let mut shift = self.settings.regularization * base;
         loop {
-            if cholesky_lower(h, self.chol.as_mut_slice(), e, shift) {
+            let l = self.chol.as_mut_slice();
+            let ok = if self.simd {
+                with_simd(|| cholesky_lower(h, l, e, shift))
+            } else {
+                cholesky_lower(h, l, e, shift)
+            };
+            if ok {
                 break;
             }
             shift = if shift == 0.0 {
@@ -769,17 +800,11 @@ impl TensionOptimizer {
         for i in 0..e {
             self.step[i] = -self.grad[i];
         }
-        // L z = −g (forward), Lᵀ Δy = z (backward); L row-major, l[i*e + k] = L[i][k].
-        for i in 0..e {
-            let s = self.step[i] - dot(&l[i * e..i * e + i], &self.step[..i]);
-            self.step[i] = s / l[i * e + i];
-        }
-        for i in (0..e).rev() {
-            let x = self.step[i] / l[i * e + i];
-            self.step[i] = x;
-            for (z, lik) in self.step[..i].iter_mut().zip(&l[i * e..i * e + i]) {
-                *z -= lik * x;
-            }
+        let x = &mut self.step;
+        if self.simd {
+            with_simd(|| cholesky_solve(l, e, x));
+        } else {
+            cholesky_solve(l, e, x);
         }
     }
 
@@ -905,7 +930,7 @@ fn check_len(what: &str, expected: usize, found: usize) -> Result<()> {
 /// Σ aᵢbᵢ over the shorter length, with four independent partial sums: a single running sum
 /// is bound by the latency of the floating-point add (one term per four cycles or so), which made
 /// the short products of the Cholesky factorization, the triangular solves and E·Δy slow.
-#[inline]
+#[inline(always)]
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
@@ -925,7 +950,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
-#[inline]
+#[inline(always)]
 fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {
         *yi += s * xi;
@@ -936,6 +961,7 @@ fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
 /// (`a[j*n + i]` = A[i][j], i ≥ j) and writing L row-major (`l[i*n + k]` = L[i][k], k ≤ i) so
 /// that every inner product runs over contiguous memory. False when the matrix is not
 /// numerically positive definite.
+#[inline(always)]
 fn cholesky_lower(a: &[f64], l: &mut [f64], n: usize, shift: f64) -> bool {
     for i in 0..n {
         for j in 0..=i {
@@ -955,24 +981,87 @@ fn cholesky_lower(a: &[f64], l: &mut [f64], n: usize, shift: f64) -> bool {
     true
 }
 
+/// Solves L Lᵀ x = b in place (`x` holds b on entry): L z = b forward, Lᵀ x = z backward; L
+/// row-major as written by [`cholesky_lower`], `l[i*n + k]` = L[i][k].
+#[inline(always)]
+fn cholesky_solve(l: &[f64], n: usize, x: &mut [f64]) {
+    for i in 0..n {
+        let s = x[i] - dot(&l[i * n..i * n + i], &x[..i]);
+        x[i] = s / l[i * n + i];
+    }
+    for i in (0..n).rev() {
+        let xi = x[i] / l[i * n + i];
+        x[i] = xi;
+        for (z, lik) in x[..i].iter_mut().zip(&l[i * n..i * n + i]) {
+            *z -= lik * xi;
+        }
+    }
+}
+
 /// `H += Σ_r a_rᵀ b_r` (lower triangle) for up to [`MAX_LOCAL`] rows `a` of E and the matching
 /// columns of `tmp` (`b_r = tmp[r*e..(r+1)*e]`). With `simd` (AVX2 and FMA detected at
 /// construction) the same code is compiled for those instructions.
 fn add_block(h: &mut [f64], e: usize, a: &[&[f64]], tmp: &[f64], simd: bool) {
-    #[cfg(target_arch = "x86_64")]
     if simd {
-        // SAFETY: `simd` is set only when the CPU reports AVX2 and FMA.
-        unsafe { add_block_avx2(h, e, a, tmp) };
-        return;
+        with_simd(|| add_block_impl::<true>(h, e, a, tmp));
+    } else {
+        add_block_impl::<false>(h, e, a, tmp);
     }
-    let _ = simd;
-    add_block_impl::<false>(h, e, a, tmp);
+}
+
+/// Runs `f` compiled for AVX2 and FMA (x86_64; the caller has checked [`simd_available`]):
+/// `f` and the `#[inline(always)]` kernels it calls are inlined into a function with those
+/// target features.
+#[inline(always)]
+fn with_simd<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        // SAFETY: called only when `simd` is set, i.e. the CPU reports AVX2 and FMA.
+        unsafe { avx2_fma(f) }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    f()
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn add_block_avx2(h: &mut [f64], e: usize, a: &[&[f64]], tmp: &[f64]) {
-    add_block_impl::<true>(h, e, a, tmp);
+unsafe fn avx2_fma<R>(f: impl FnOnce() -> R) -> R {
+    f()
+}
+
+/// `out = base + E v` (or `E v` without `base`), E given as `et` = Eᵀ (row i of E at
+/// `et[i*e..(i+1)*e]`); the `simd` path as in [`add_block`].
+fn mul_e(et: &[f64], e: usize, v: &[f64], base: Option<&[f64]>, out: &mut [f64], simd: bool) {
+    #[inline(always)]
+    fn kernel(et: &[f64], e: usize, v: &[f64], base: Option<&[f64]>, out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            let x = dot(&et[i * e..(i + 1) * e], v);
+            *o = base.map_or(x, |b| b[i] + x);
+        }
+    }
+    if simd {
+        with_simd(|| kernel(et, e, v, base, out));
+    } else {
+        kernel(et, e, v, base, out);
+    }
+}
+
+/// `out = Eᵀ g` (rows with g_i = 0 skipped), E given as `et` as in [`mul_e`].
+fn mul_et(et: &[f64], e: usize, g: &[f64], out: &mut [f64], simd: bool) {
+    #[inline(always)]
+    fn kernel(et: &[f64], e: usize, g: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        for (i, &gi) in g.iter().enumerate() {
+            if gi != 0.0 {
+                axpy(gi, &et[i * e..(i + 1) * e], out);
+            }
+        }
+    }
+    if simd {
+        with_simd(|| kernel(et, e, g, out));
+    } else {
+        kernel(et, e, g, out);
+    }
 }
 
 /// Whether the CPU supports the `simd` path of [`add_block`].
