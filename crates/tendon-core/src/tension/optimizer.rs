@@ -189,7 +189,10 @@ pub struct TensionOptimizer {
     gfull: Vec<f64>,
     /// (t, φ(t)) of the last `phi` evaluation.
     phi_at: Option<(f64, f64)>,
-    tmp: DMatrix<f64>,
+    /// The rank-one terms of the Hessian, H = Σ_r E[term_rows[r], :]ᵀ terms[r] (row r of
+    /// `terms` at `terms[r*e..(r+1)*e]`): one per constrained component of f̄.
+    terms: Vec<f64>,
+    term_rows: Vec<usize>,
     /// Target f̄ of the cold start (a central point of every constraint's range, zero on
     /// unconstrained rows) and its least-squares weights (zero on unconstrained rows).
     center: Vec<f64>,
@@ -229,6 +232,9 @@ impl TensionOptimizer {
         let constraints = layout.constraints();
         let m = constraints.len();
         let (center, center_w) = central_target(layout);
+        let max_terms = n.max(
+            layout.contacts.iter().map(|c| c.index.len()).sum::<usize>() + layout.tendons.len(),
+        );
         Ok(TensionOptimizer {
             center,
             center_w,
@@ -257,7 +263,8 @@ impl TensionOptimizer {
             trial: vec![0.0; n],
             gfull: vec![0.0; n],
             phi_at: None,
-            tmp: DMatrix::zeros(e, MAX_LOCAL),
+            terms: vec![0.0; max_terms * e],
+            term_rows: vec![0; max_terms],
             has_previous: false,
             given_y: false,
             factor_valid: false,
@@ -413,12 +420,8 @@ impl TensionOptimizer {
             return;
         }
         let et = self.et.as_slice();
-        let h = self.hess.as_mut_slice();
-        h.fill(0.0);
         self.grad.fill(0.0);
-        let tmp = self.tmp.as_mut_slice();
-        let mut rows: [&[f64]; MAX_LOCAL] = [&[]; MAX_LOCAL];
-        let mut k = 0;
+        let mut r = 0;
         for i in 0..n {
             let w = self.center_w[i];
             if w == 0.0 {
@@ -431,17 +434,14 @@ impl TensionOptimizer {
                 row,
                 &mut self.grad,
             );
-            for (c, r) in tmp[k * e..(k + 1) * e].iter_mut().zip(row) {
-                *c = w * r;
+            for (c, x) in self.terms[r * e..(r + 1) * e].iter_mut().zip(row) {
+                *c = w * x;
             }
-            rows[k] = row;
-            k += 1;
-            if k == MAX_LOCAL {
-                add_block(h, e, &rows, tmp, self.simd);
-                k = 0;
-            }
+            self.term_rows[r] = i;
+            r += 1;
         }
-        add_block(h, e, &rows[..k], tmp, self.simd);
+        let (rows, terms) = (&self.term_rows[..r], &self.terms[..r * e]);
+        gram_lower(self.hess.as_mut_slice(), e, et, rows, terms, self.simd);
         self.factor();
         self.back_solve();
         self.solution.y.copy_from_slice(&self.step);
@@ -702,11 +702,9 @@ impl TensionOptimizer {
         let et = self.et.as_slice();
         let fbar = &self.solution.fbar;
         self.grad.fill(0.0);
-        let h = self.hess.as_mut_slice();
-        if hessian {
-            h.fill(0.0);
-        }
-        let tmp = self.tmp.as_mut_slice();
+        let terms = &mut self.terms;
+        let term_rows = &mut self.term_rows;
+        let mut r = 0;
         let mut total = 0.0;
         let mut g = [0.0; MAX_LOCAL];
         let mut hl = [[0.0; MAX_LOCAL]; MAX_LOCAL];
@@ -722,42 +720,36 @@ impl TensionOptimizer {
             if !hessian {
                 continue;
             }
-            // tmp[:, b] = Σ_a H_loc[a][b] E[row_a, :]ᵀ, then H += Σ_a E[row_a, :]ᵀ tmp[:, a]ᵀ.
-            for b in 0..nc {
-                let col = &mut tmp[b * e..(b + 1) * e];
-                col.fill(0.0);
-                for a in 0..nc {
-                    let s = hl[a][b];
+            // Eᵀ H_loc E = Σ_b E[row_b, :]ᵀ (Σ_a H_loc[b][a] E[row_a, :]) (H_loc symmetric).
+            for (hb, &row_b) in hl.iter().zip(&c.rows).take(nc) {
+                let out = &mut terms[r * e..(r + 1) * e];
+                out.fill(0.0);
+                for (&s, row_a) in hb.iter().zip(&rows).take(nc) {
                     if s != 0.0 {
-                        axpy(s, rows[a], col);
+                        axpy(s, row_a, out);
                     }
                 }
+                term_rows[r] = row_b;
+                r += 1;
             }
-            add_block(h, e, &rows[..nc], tmp, self.simd);
         }
-        // Tendons: H += Σ_h ν''_h E[row_h, :]ᵀ E[row_h, :], four at a time.
-        for chunk in self.tendons.chunks(MAX_LOCAL) {
-            let k = chunk.len();
-            for (slot, t) in chunk.iter().enumerate() {
-                let (v, d1, d2) = t.cost(fbar[t.row], &self.barrier);
-                total += v;
-                let row = &et[t.row * e..(t.row + 1) * e];
-                axpy(d1, row, &mut self.grad);
-                if hessian {
-                    let col = &mut tmp[slot * e..(slot + 1) * e];
-                    for (c, r) in col.iter_mut().zip(row) {
-                        *c = d2 * r;
-                    }
+        // Tendons: Σ_h E[row_h, :]ᵀ (ν''_h E[row_h, :]).
+        for t in &self.tendons {
+            let (v, d1, d2) = t.cost(fbar[t.row], &self.barrier);
+            total += v;
+            let row = &et[t.row * e..(t.row + 1) * e];
+            axpy(d1, row, &mut self.grad);
+            if hessian {
+                for (c, x) in terms[r * e..(r + 1) * e].iter_mut().zip(row) {
+                    *c = d2 * x;
                 }
+                term_rows[r] = t.row;
+                r += 1;
             }
-            if !hessian {
-                continue;
-            }
-            let rows: [&[f64]; MAX_LOCAL] = std::array::from_fn(|a| {
-                let r = chunk.get(a).map_or(0, |t| t.row);
-                &et[r * e..(r + 1) * e]
-            });
-            add_block(h, e, &rows[..k], tmp, self.simd);
+        }
+        if hessian {
+            let h = self.hess.as_mut_slice();
+            gram_lower(h, e, et, &term_rows[..r], &terms[..r * e], self.simd);
         }
         total
     }
@@ -959,23 +951,24 @@ fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
 
 /// Cholesky factor L of `a + shift·I`, reading the lower triangle of the column-major `a`
 /// (`a[j*n + i]` = A[i][j], i ≥ j) and writing L row-major (`l[i*n + k]` = L[i][k], k ≤ i) so
-/// that every inner product runs over contiguous memory. False when the matrix is not
-/// numerically positive definite.
+/// that every inner product runs over contiguous memory. Column by column (Cholesky–Crout):
+/// the entries below a diagonal are independent of each other, so their inner products overlap
+/// in the pipeline instead of forming one chain as a row-by-row order would. False when the
+/// matrix is not numerically positive definite.
 #[inline(always)]
 fn cholesky_lower(a: &[f64], l: &mut [f64], n: usize, shift: f64) -> bool {
-    for i in 0..n {
-        for j in 0..=i {
-            let (ri, rj) = (&l[i * n..i * n + j], &l[j * n..j * n + j]);
-            let mut s = a[j * n + i] - dot(ri, rj);
-            if i == j {
-                s += shift;
-                if !(s > 0.0 && s.is_finite()) {
-                    return false;
-                }
-                l[i * n + i] = s.sqrt();
-            } else {
-                l[i * n + j] = s / l[j * n + j];
-            }
+    for j in 0..n {
+        let rj = &l[j * n..j * n + j];
+        let s = a[j * n + j] - dot(rj, rj) + shift;
+        if !(s > 0.0 && s.is_finite()) {
+            return false;
+        }
+        let d = s.sqrt();
+        l[j * n + j] = d;
+        for i in j + 1..n {
+            let (top, bottom) = l.split_at_mut(i * n);
+            let s = a[j * n + i] - dot(&bottom[..j], &top[j * n..j * n + j]);
+            bottom[j] = s / d;
         }
     }
     true
@@ -998,14 +991,17 @@ fn cholesky_solve(l: &[f64], n: usize, x: &mut [f64]) {
     }
 }
 
-/// `H += Σ_r a_rᵀ b_r` (lower triangle) for up to [`MAX_LOCAL`] rows `a` of E and the matching
-/// columns of `tmp` (`b_r = tmp[r*e..(r+1)*e]`). With `simd` (AVX2 and FMA detected at
+/// `H = Σ_r E[rows[r], :]ᵀ terms[r]` (row r of `terms` at `terms[r*e..(r+1)*e]`), written to
+/// the lower triangle of the column-major `h` (`h[j*e + i]` = H[i][j], i ≥ j; a few entries
+/// just above the diagonal are written too, the rest of the upper triangle is left as is). A
+/// small product Aᵀ B: each tile of up to 16 entries of a column of H is accumulated in
+/// registers over all terms and stored once. With `simd` (AVX2 and FMA detected at
 /// construction) the same code is compiled for those instructions.
-fn add_block(h: &mut [f64], e: usize, a: &[&[f64]], tmp: &[f64], simd: bool) {
+fn gram_lower(h: &mut [f64], e: usize, et: &[f64], rows: &[usize], terms: &[f64], simd: bool) {
     if simd {
-        with_simd(|| add_block_impl::<true>(h, e, a, tmp));
+        with_simd(|| gram_lower_impl::<true>(h, e, et, rows, terms));
     } else {
-        add_block_impl::<false>(h, e, a, tmp);
+        gram_lower_impl::<false>(h, e, et, rows, terms);
     }
 }
 
@@ -1030,7 +1026,7 @@ unsafe fn avx2_fma<R>(f: impl FnOnce() -> R) -> R {
 }
 
 /// `out = base + E v` (or `E v` without `base`), E given as `et` = Eᵀ (row i of E at
-/// `et[i*e..(i+1)*e]`); the `simd` path as in [`add_block`].
+/// `et[i*e..(i+1)*e]`); the `simd` path as in [`gram_lower`].
 fn mul_e(et: &[f64], e: usize, v: &[f64], base: Option<&[f64]>, out: &mut [f64], simd: bool) {
     #[inline(always)]
     fn kernel(et: &[f64], e: usize, v: &[f64], base: Option<&[f64]>, out: &mut [f64]) {
@@ -1064,7 +1060,7 @@ fn mul_et(et: &[f64], e: usize, g: &[f64], out: &mut [f64], simd: bool) {
     }
 }
 
-/// Whether the CPU supports the `simd` path of [`add_block`].
+/// Whether the CPU supports the `simd` path of [`gram_lower`].
 fn simd_available() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
@@ -1076,55 +1072,69 @@ fn simd_available() -> bool {
     }
 }
 
+/// Rows per register tile of [`gram_lower`].
+const TILE: usize = 16;
+
 #[inline(always)]
-fn add_block_impl<const FMA: bool>(h: &mut [f64], e: usize, a: &[&[f64]], tmp: &[f64]) {
-    let b = |r: usize| &tmp[r * e..(r + 1) * e];
-    match a.len() {
-        0 => {}
-        1 => add_outer_lower::<1, FMA>(h, e, [a[0]], [b(0)]),
-        2 => add_outer_lower::<2, FMA>(h, e, [a[0], a[1]], [b(0), b(1)]),
-        3 => add_outer_lower::<3, FMA>(h, e, [a[0], a[1], a[2]], [b(0), b(1), b(2)]),
-        _ => add_outer_lower::<4, FMA>(h, e, [a[0], a[1], a[2], a[3]], [b(0), b(1), b(2), b(3)]),
+fn gram_lower_impl<const FMA: bool>(
+    h: &mut [f64],
+    e: usize,
+    et: &[f64],
+    rows: &[usize],
+    terms: &[f64],
+) {
+    for j in 0..e {
+        // From the row j rounded down to a multiple of four: whole vectors from an aligned
+        // start (the Cholesky reads only i ≥ j).
+        let mut c0 = j & !3;
+        while c0 < e {
+            let len = (e - c0).min(TILE);
+            match len {
+                16 => gram_tile::<16, FMA>(h, e, et, rows, terms, j, c0),
+                12 => gram_tile::<12, FMA>(h, e, et, rows, terms, j, c0),
+                8 => gram_tile::<8, FMA>(h, e, et, rows, terms, j, c0),
+                4 => gram_tile::<4, FMA>(h, e, et, rows, terms, j, c0),
+                _ => {
+                    for i in c0..e {
+                        let mut acc = 0.0;
+                        for (r, &row) in rows.iter().enumerate() {
+                            acc = fma::<FMA>(et[row * e + i], terms[r * e + j], acc);
+                        }
+                        h[j * e + i] = acc;
+                    }
+                }
+            }
+            c0 += len;
+        }
     }
 }
 
-/// `H[i][j] += Σ_r a_r[i] b_r[j]` (H column-major, `h[j*e + i]`): K rows of E at once,
-/// so each entry of H is loaded and stored once per K rank-one terms.
+/// Entries c0..c0+L of column j of H (see [`gram_lower`]).
 #[inline(always)]
-fn add_outer_lower<const K: usize, const FMA: bool>(
+fn gram_tile<const L: usize, const FMA: bool>(
     h: &mut [f64],
     e: usize,
-    a: [&[f64]; K],
-    b: [&[f64]; K],
+    et: &[f64],
+    rows: &[usize],
+    terms: &[f64],
+    j: usize,
+    c0: usize,
 ) {
-    for r in 0..K {
-        assert!(a[r].len() == e && b[r].len() == e);
-    }
-    for j in 0..e {
-        let bj: [f64; K] = std::array::from_fn(|r| b[r][j]);
-        if bj.iter().all(|v| *v == 0.0) {
-            continue;
-        }
-        // The lower triangle from the row j rounded down to a multiple of four (the Cholesky
-        // reads only the lower half): whole vectors from an aligned start, half the work of
-        // full columns.
-        let start = j & !3;
-        let len = e - start;
-        let col = &mut h[j * e + start..(j + 1) * e];
-        let ar: [&[f64]; K] = std::array::from_fn(|r| &a[r][start..e]);
-        let col = &mut col[..len];
-        for (idx, hv) in col.iter_mut().enumerate() {
-            let mut acc = 0.0;
-            for r in 0..K {
-                acc = if FMA {
-                    ar[r][idx].mul_add(bj[r], acc)
-                } else {
-                    acc + ar[r][idx] * bj[r]
-                };
-            }
-            *hv += acc;
+    let mut acc = [0.0; L];
+    for (r, &row) in rows.iter().enumerate() {
+        let b = terms[r * e + j];
+        let a: &[f64; L] = et[row * e + c0..row * e + c0 + L].try_into().unwrap();
+        for k in 0..L {
+            acc[k] = fma::<FMA>(a[k], b, acc[k]);
         }
     }
+    h[j * e + c0..j * e + c0 + L].copy_from_slice(&acc);
+}
+
+/// `a·b + c`, fused when `FMA` (only in code compiled for FMA: elsewhere `mul_add` is a call).
+#[inline(always)]
+fn fma<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FMA { a.mul_add(b, c) } else { c + a * b }
 }
 
 #[cfg(test)]
