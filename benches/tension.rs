@@ -167,25 +167,33 @@ fn bench<M: Measurement + 'static>(c: &mut Criterion<M>, name: &str) {
     group.finish();
 }
 
-/// Newton iteration counts of the benched solves (printed once, for the report).
+/// Newton iteration and Hessian counts of the benched solves (printed once, for the report).
+/// A cold solve also factors one e × e matrix for its least-squares start (not counted).
 fn report_iterations() {
     let (family, trajectories) = setup();
-    let mut warm_iters = Vec::new();
-    let mut cold_iters = Vec::new();
+    let (mut warm_iters, mut warm_hess) = (Vec::new(), Vec::new());
+    let (mut cold_iters, mut cold_hess) = (Vec::new(), Vec::new());
     for (i, (layout, p, basis)) in family.iter().enumerate() {
         let mut o = TensionOptimizer::new(layout, Settings::default()).unwrap();
-        cold_iters.push(o.solve(p, basis.as_view(), false).unwrap().iterations);
+        let sol = o.solve(p, basis.as_view(), false).unwrap();
+        cold_iters.push(sol.iterations);
+        cold_hess.push(sol.hessians);
         for step in &trajectories[i] {
-            warm_iters.push(o.solve(step, basis.as_view(), true).unwrap().iterations);
+            let sol = o.solve(step, basis.as_view(), true).unwrap();
+            warm_iters.push(sol.iterations);
+            warm_hess.push(sol.hessians);
         }
     }
     let mean = |v: &[usize]| v.iter().sum::<usize>() as f64 / v.len() as f64;
     eprintln!(
-        "tension: Newton iterations: cold mean {:.1} (max {}), warm mean {:.2} (max {})",
+        "tension: Newton iterations: cold mean {:.1} (max {}), warm mean {:.2} (max {}); \
+         Hessians: cold mean {:.1}, warm mean {:.2}",
         mean(&cold_iters),
         cold_iters.iter().max().unwrap(),
         mean(&warm_iters),
-        warm_iters.iter().max().unwrap()
+        warm_iters.iter().max().unwrap(),
+        mean(&cold_hess),
+        mean(&warm_hess)
     );
 }
 
