@@ -1,12 +1,6 @@
-//! The hand simulation of section VI: acceptance checks on the bundled default hand.
-//!
-//! The debug build runs our crates unoptimized (a control step costs tens of milliseconds), so
-//! the checks here run a short simulation (0.06 s after a 0.02 s preload, and 0.02 s twice for
-//! reproducibility); the
-//! full 3 s acceptance run, with the tracking figures, is `full_run_with_the_release_binary`. It is
-//! marked `#[ignore]` because it FAILS today (issue 6 stays open: the default run stops at about
-//! t = 1.2 s with a singular Ḡ K̄ Ḡᵀ); run it with
-//! `cargo build --release -p tendon-cli && cargo test -p tendon-tests --test integration full_run -- --ignored`.
+//! The hand simulation of section VI: the acceptance checks of the issue, on the full 3 s run
+//! of the bundled default hand (in process; a few tens of seconds in the debug build), plus
+//! reproducibility and bad input.
 
 use mcap::MessageStream;
 use std::collections::BTreeMap;
@@ -33,12 +27,15 @@ fn topics(bytes: &[u8]) -> BTreeMap<String, Vec<serde_json::Value>> {
 }
 
 #[test]
-fn short_run_meets_the_constraints_and_newton_euler() {
-    let res = run(0.06, 0.02);
+fn default_run_meets_the_acceptance_checks() {
+    let res = sim::simulate(&Hand::default_hand(), &SimOptions::default()).expect("it runs");
     let hand = &res.hand;
     let t_min = hand.spec.tendons.t_min;
     let s = &res.summary;
-    assert_eq!(s.control_steps, 60);
+    assert_eq!(s.control_steps, 3000);
+    // Tracking after the first 0.5 s.
+    assert!(s.tracking_rms_m < 1e-3, "RMS {} m", s.tracking_rms_m);
+    assert_eq!(s.infeasible_steps, 0);
     // Every commanded tension at least t_min, every commanded constraint held, no NaN.
     for r in &res.records {
         assert!(
@@ -55,8 +52,8 @@ fn short_run_meets_the_constraints_and_newton_euler() {
         assert!(r.forces.iter().chain(&r.commanded).all(|v| v.is_finite()));
         assert!(r.position.iter().all(|v| v.is_finite()));
     }
-    // Table I for the actual penalty forces once the springs have loaded (after 20 ms).
-    for r in res.records.iter().filter(|r| r.t > 0.02) {
+    // Table I for the actual penalty forces and Table II for the commanded tensions, every step.
+    for r in &res.records {
         for (c, sg) in hand.connections.iter().zip(&r.sigma) {
             assert!(
                 sg.iter().all(|v| *v <= 0.0),
@@ -66,7 +63,7 @@ fn short_run_meets_the_constraints_and_newton_euler() {
             );
         }
     }
-    assert!(s.max_sigma <= 0.0 || res.records.iter().any(|r| r.t <= 0.02));
+    assert!(s.max_sigma < 0.0, "{}", s.max_sigma);
     // Newton-Euler for the object on the logged data: m Δv/Δt = Σ f_pads + m g and, the object
     // being a homogeneous sphere, I Δω/Δt = Σ moments about its barycentre.
     let obj = &hand.bodies[hand.object];
@@ -93,7 +90,7 @@ fn short_run_meets_the_constraints_and_newton_euler() {
         );
     }
     // Flexors 1 and 3 of the last finger clearly above its antagonists 2, 4, 6, 7, 8 (the paper
-    // reports an order of magnitude; this hand gives about 2.8 times, tendon 5 being the
+    // reports an order of magnitude; this hand gives about 3 times, tendon 5 being the
     // strongest flexor).
     assert!(
         s.flexor_mean > 2.5 * s.antagonist_mean,
@@ -115,7 +112,8 @@ fn short_run_meets_the_constraints_and_newton_euler() {
         assert_eq!(t[topic].len(), n, "{topic}");
     }
     assert_eq!(t["/tf"].len(), hand.bodies.len() * (n / 10 + 1));
-    assert_eq!(t["/scene"].len(), 1);
+    // The scene is sent at t = 0 and then once a simulated second (for late-joining viewers).
+    assert_eq!(t["/scene"].len(), 4);
     assert_eq!(t["/tendons"][0]["tensions"].as_array().unwrap().len(), 24);
     assert_eq!(t["/contacts"][0]["contacts"].as_array().unwrap().len(), 12);
     assert!(t["/tf"][0]["timestamp"]["nsec"].is_u64());
@@ -152,39 +150,4 @@ fn bad_hand_files_are_rejected() {
     )
     .unwrap_err();
     assert!(err.to_string().contains("duration"));
-}
-
-#[test]
-#[ignore = "known failure, issue 6 open: the 3 s default run diverges at t = 1.2 s (needs the release binary)"]
-fn full_run_with_the_release_binary() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let bin = root.join("target/release/tendon");
-    assert!(
-        bin.exists(),
-        "build {} first: cargo build --release -p tendon-cli",
-        bin.display()
-    );
-    let dir = std::env::temp_dir().join(format!("tendon-sim-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let out = dir.join("run.mcap");
-    let o = std::process::Command::new(&bin)
-        .args(["simulate", "--duration", "3", "--json", "--quiet", "--out"])
-        .arg(&out)
-        .arg("--plots")
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert_eq!(s["control_steps"], 3000);
-    assert!(s["tracking_rms_m"].as_f64().unwrap() < 1e-3, "{s}");
-    assert!(s["min_tension"].as_f64().unwrap() >= 0.1, "{s}");
-    assert!(s["max_sigma_commanded"].as_f64().unwrap() <= 0.0, "{s}");
-    assert!(
-        s["flexor_mean"].as_f64().unwrap() > 2.5 * s["antagonist_mean"].as_f64().unwrap(),
-        "{s}"
-    );
-    let t = topics(&std::fs::read(&out).unwrap());
-    assert_eq!(t["/tendons"].len(), 3000);
-    std::fs::remove_dir_all(&dir).ok();
 }

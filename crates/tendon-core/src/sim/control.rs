@@ -4,7 +4,7 @@
 //! ([`crate::tension::TensionOptimizer`], warm-started from step to step), and τ = Γ t (36).
 //!
 //! At each control step, with Ḡ = [G T] at the measured state and K̄ its stiffness:
-//! `W = Ḡ K̄ Ḡᵀ` (Cholesky), `f̄_p = K̄ Ḡᵀ W⁻¹ F^B` (21) and the internal-force basis
+//! `W = Ḡ K̄ Ḡᵀ` (envelope Cholesky, [`super::sparse`]), `f̄_p = K̄ Ḡᵀ W⁻¹ F^B` (21) and the internal-force basis
 //! `E = (I − Ḡ_K̄^R Ḡ) K̄ Γ̄ᵀ S` (23): with Γ = I the column of tendon j is what one newton of
 //! tension in tendon j becomes once the springs have redistributed it, `e_{s+j} − K̄ Ḡᵀ W⁻¹ Ḡ e_{s+j}`
 //! (the tendons' stiffness scales cancel). Its rank e is decided once at t = 0 by pivoted
@@ -15,6 +15,7 @@ use super::contact::ContactGeom;
 use super::hand::ConnectionKind;
 use super::reference::Reference;
 use super::rigid::{BodyState, rotation_vector, world_inertia};
+use super::sparse::{Envelope, SparseGbar};
 use super::system::{State, System};
 use crate::error::{Result, TendonError};
 use crate::tension::{
@@ -31,11 +32,10 @@ pub struct Controller {
     opt: TensionOptimizer,
     kbar: Vec<f64>,
     selection: Vec<usize>,
-    gbar: DMatrix<f64>,
-    gdt: DMatrix<f64>,
-    w: DMatrix<f64>,
-    rhs: DMatrix<f64>,
-    y: DMatrix<f64>,
+    gbar: SparseGbar,
+    w: Envelope,
+    x: Vec<f64>,
+    gx: Vec<f64>,
     fp: Vec<f64>,
     e: DMatrix<f64>,
     geoms: Vec<ContactGeom>,
@@ -94,11 +94,10 @@ impl Controller {
             opt: TensionOptimizer::new(&layout(sys, 1), Settings::default())?,
             kbar: sys.kbar(),
             selection: (0..sys.r).collect(),
-            gbar: DMatrix::zeros(n6, dim),
-            gdt: DMatrix::zeros(dim, n6),
-            w: DMatrix::zeros(n6, n6),
-            rhs: DMatrix::zeros(n6, 1 + sys.r),
-            y: DMatrix::zeros(dim, 1 + sys.r),
+            gbar: sys.empty_gbar(),
+            w: sys.envelope(),
+            x: vec![0.0; n6 * (1 + sys.r)],
+            gx: vec![0.0; 1 + sys.r],
             fp: vec![0.0; dim],
             e: DMatrix::zeros(dim, sys.r),
             geoms: Vec::new(),
@@ -147,8 +146,6 @@ impl Controller {
         };
         c.opt = TensionOptimizer::new(&layout(sys, e), settings)?;
         c.selection = chosen;
-        c.rhs = DMatrix::zeros(n6, 1 + e);
-        c.y = DMatrix::zeros(dim, 1 + e);
         c.e = DMatrix::zeros(dim, e);
         Ok(c)
     }
@@ -173,36 +170,49 @@ impl Controller {
         &self.fp
     }
 
-    /// f̄_p (21) and E (23) for the wrench `fb` at the state `st`.
+    /// f̄_p (21) and E (23) for the wrench `fb` at the state `st`, with W = Ḡ K̄ Ḡᵀ factored
+    /// by the envelope Cholesky of [`super::sparse`].
     fn distribute(&mut self, sys: &System, st: &State, fb: &DVector<f64>) -> Result<()> {
         sys.geometries(st, &mut self.geoms);
         sys.gbar(st, &self.geoms, &mut self.gbar);
-        let (n6, dim) = self.gbar.shape();
-        for col in 0..dim {
-            let k = self.kbar[col].sqrt();
-            for row in 0..n6 {
-                self.gdt[(col, row)] = self.gbar[(row, col)] * k;
+        self.w.clear();
+        for (col, &k) in self.gbar.cols.iter().zip(&self.kbar) {
+            self.w.add_outer(col, k);
+        }
+        if !self.w.factor() {
+            return Err(TendonError::Infeasible(
+                "Ḡ K̄ Ḡᵀ is singular: the tendons and contacts cannot balance every wrench".into(),
+            ));
+        }
+        // X = W⁻¹ [F^B, Ḡ e_{s+j} for the selected tendons j], row by row.
+        let nrhs = 1 + self.selection.len();
+        self.x.fill(0.0);
+        for (r, v) in fb.iter().enumerate() {
+            self.x[r * nrhs] = *v;
+        }
+        for (c, &j) in self.selection.iter().enumerate() {
+            let g = &self.gbar.cols[sys.s + j];
+            for (b, w) in g.body[..g.len].iter().zip(&g.wrench) {
+                for (a, v) in w.iter().enumerate() {
+                    self.x[(6 * b + a) * nrhs + 1 + c] += v;
+                }
             }
         }
-        self.w.gemm_tr(1.0, &self.gdt, &self.gdt, 0.0);
-        let chol = self.w.clone().cholesky().ok_or_else(|| {
-            TendonError::Infeasible(
-                "Ḡ K̄ Ḡᵀ is singular: the tendons and contacts cannot balance every wrench".into(),
-            )
-        })?;
-        self.rhs.column_mut(0).copy_from(fb);
-        for (c, &j) in self.selection.iter().enumerate() {
-            self.rhs
-                .column_mut(1 + c)
-                .copy_from(&self.gbar.column(sys.s + j));
-        }
-        chol.solve_mut(&mut self.rhs);
-        self.y.gemm_tr(1.0, &self.gbar, &self.rhs, 0.0);
-        for row in 0..dim {
-            let k = self.kbar[row];
-            self.fp[row] = k * self.y[(row, 0)];
+        self.w.solve_many(&mut self.x, nrhs);
+        // f̄_p = K̄ Ḡᵀ X₀ (21) and E = S − K̄ Ḡᵀ X_sel (23).
+        for (row, (g, &k)) in self.gbar.cols.iter().zip(&self.kbar).enumerate() {
+            self.gx.fill(0.0);
+            for (b, w) in g.body[..g.len].iter().zip(&g.wrench) {
+                for (a, v) in w.iter().enumerate() {
+                    let xr = &self.x[(6 * b + a) * nrhs..(6 * b + a + 1) * nrhs];
+                    for (t, x) in self.gx.iter_mut().zip(xr) {
+                        *t += v * x;
+                    }
+                }
+            }
+            self.fp[row] = k * self.gx[0];
             for c in 0..self.selection.len() {
-                self.e[(row, c)] = -k * self.y[(row, 1 + c)];
+                self.e[(row, c)] = -k * self.gx[1 + c];
             }
         }
         for (c, &j) in self.selection.iter().enumerate() {

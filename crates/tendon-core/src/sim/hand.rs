@@ -99,6 +99,28 @@ pub struct FingerSpec {
     pub contact_latitude: f64,
     /// Distance of the tendon sheaths from the phalanx axis (m).
     pub tendon_offset: f64,
+    /// How the fingers leave the palm (see [`FingerLayout`]).
+    pub layout: FingerLayout,
+}
+
+/// How the fingers leave the palm.
+///
+/// The second rolling axis of the saddle (ab/adduction) is the finger's palmar axis. For the
+/// reference (33) to follow an object translation at constant orientation across a finger's
+/// plane, the fingertip must move sideways while the pad turns only about axes tangent to the
+/// object: the ab/adduction axis must then be perpendicular to the pad normal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FingerLayout {
+    /// Straight fingers point up from the palm, palmar side towards the palm axis. The
+    /// ab/adduction axis is horizontal and radial, along the pad normal: a sideways move would
+    /// spin the pad about its normal, which the soft-finger contact forbids, so only
+    /// translations within each finger's plane are reachable.
+    Upright,
+    /// Straight fingers reach in horizontally towards the palm axis, palmar side up, and curl up
+    /// under the object. The ab/adduction axis is vertical and every object translation at
+    /// constant orientation is reachable; gravity on the fingers loads the flexors.
+    Cupped,
 }
 
 /// Penalty springs (9) and limits (25), Table I, of one family of connections.
@@ -506,13 +528,19 @@ impl Hand {
         let lat = f.contact_latitude.to_radians();
         let reach = spec.object.radius + rp;
         let rho_pad = reach * lat.cos();
-        let base_radius = rho_pad + pad_in_f.x;
+        // The finger frame {F} has x palmar and z along the straight finger: (x_f, e_z) upright,
+        // (e_z, x_f) cupped, with x_f towards the palm axis.
+        let (inwards, up) = match f.layout {
+            FingerLayout::Upright => (pad_in_f.x, pad_in_f.z),
+            FingerLayout::Cupped => (pad_in_f.z, pad_in_f.x),
+        };
+        let base_radius = rho_pad + inwards;
         if base_radius <= f.radius {
             return Err(bad(format!(
                 "the fingers do not reach around the object: base radius {base_radius:.4} m (flex less or use a larger object)"
             )));
         }
-        let object_z = pad_in_f.z - reach * lat.sin();
+        let object_z = up - reach * lat.sin();
         let object_pose = Isometry3::translation(0.0, 0.0, object_z);
         let object_surface = placed(
             Surface::Sphere {
@@ -532,8 +560,12 @@ impl Hand {
         for fi in 0..f.count {
             let phi = 2.0 * std::f64::consts::PI * fi as f64 / f.count as f64;
             let xf = -Vector3::new(phi.cos(), phi.sin(), 0.0);
+            let (fx, fz) = match f.layout {
+                FingerLayout::Upright => (xf, ez),
+                FingerLayout::Cupped => (ez, xf),
+            };
             let frame = iso(
-                Matrix3::from_columns(&[xf, ez.cross(&xf), ez]),
+                Matrix3::from_columns(&[fx, fz.cross(&fx), fz]),
                 -base_radius * xf,
             );
             for (j, local_pose) in local.iter().enumerate() {
@@ -675,8 +707,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn default_hand_closes_its_chains() {
-        let hand = Hand::default_hand();
+    fn both_layouts_close_their_chains() {
+        let cupped = DEFAULT_HAND.replace("layout = \"upright\"", "layout = \"cupped\"");
+        assert_ne!(cupped, DEFAULT_HAND);
+        for text in [DEFAULT_HAND, cupped.as_str()] {
+            closes_its_chains(&Hand::build(&HandSpec::from_toml(text, "h.toml").unwrap()).unwrap());
+        }
+    }
+
+    fn closes_its_chains(hand: &Hand) {
         assert_eq!(hand.bodies.len(), 10);
         assert_eq!(hand.connections.len(), 12);
         assert_eq!(hand.tendons.len(), 24);
@@ -691,9 +730,9 @@ mod tests {
             );
             assert!(gk.rotation.angle_to(&actual.rotation) < 1e-7, "{}", c.name);
         }
-        // The object sits inside the three fingers, above the palm.
+        // The object sits on the palm axis, inside the three fingers.
         let obj = hand.initial[hand.object].translation.vector;
-        assert!(obj.x.abs() < 1e-12 && obj.y.abs() < 1e-12 && obj.z > 0.05);
+        assert!(obj.x.abs() < 1e-12 && obj.y.abs() < 1e-12);
     }
 
     #[test]
@@ -702,7 +741,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.starts_with("h.toml"), "{err}");
-        let text = DEFAULT_HAND.replace("saddle_c = 0.010", "saddle_c = 0.005");
+        let text = DEFAULT_HAND.replace("saddle_c = 0.020", "saddle_c = 0.005");
         let err = HandSpec::from_toml(&text, "h.toml")
             .unwrap_err()
             .to_string();

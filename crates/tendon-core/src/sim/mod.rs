@@ -27,6 +27,7 @@ pub mod plot;
 pub mod reference;
 pub mod rigid;
 pub mod run;
+pub mod sparse;
 pub mod surface;
 pub mod system;
 pub mod tendons;

@@ -2,27 +2,39 @@
 //! θ̇^r = B(t) θ̇_o^r: with A = Gᵀ the rigid-contact constraint Jacobian (the transpose of the
 //! contact part of Ḡ in the same coordinates), the rows of finger f involve only its three
 //! phalanges and the object, A_f θ̇_f + A_o θ̇_o = 0 with A_f square (18 × 18: 4 + 5 + 5 + 4
-//! constraints on 3 free bodies) but of rank 17: with the object held, the three flexion axes and
-//! the pad's rolling axis about the finger's lateral direction form a planar four-bar, one
-//! self-motion per finger. B stacks the kinetic-energy-weighted least-norm solution
-//! −M_f^(-1/2) (A_f M_f^(-1/2))⁺ A_o per finger (SVD truncating the smallest singular value,
-//! the self-motion, and any below 1e-6 of the largest) and the identity for the object; along the self-motion a posture task
-//! ([`POSTURE_GAIN`]) keeps each finger near its initial posture.
+//! constraints on 3 free bodies). B stacks the kinetic-energy-weighted least-norm solution
+//! −M_f^(-1/2) (A_f M_f^(-1/2))⁺ A_o per finger and the identity for the object.
 //!
-//! Known limitation: the ellipse lies in the plane of finger 1; fingers 2 and 3 see it
-//! obliquely, and along the far half of the ellipse the least-norm solution leaves a lateral
-//! (pad y) constraint residual that reaches 1.7 mm at t ≈ 1.5 s on the default hand before
-//! decaying again (finger 1 stays below 2e-7 m). The closed-loop simulation diverges near
-//! t ≈ 1.2 s as a consequence; see the report of the simulation issue. The reference is integrated at the control rate with a closed-loop correction
-//! (−λ times the constraint residual, λ = 0.2/h) that keeps it on the contact manifold, the
-//! contact coordinates rolled by Montana's equations (14); θ̈^r by central differences.
+//! Two choices make (33) solvable along the ellipse on the bundled hand:
+//! - the spin of each fingerpad is left free (its row of A_f is zeroed; the torsion spring of
+//!   the pad is soft). With the spin held, every upright finger blocks one object motion: its
+//!   ab/adduction axis lies along the pad normal, so a sideways fingertip move would twist the
+//!   pad, and a translation across the finger's plane at constant orientation is unreachable
+//!   (see [`super::hand::FingerLayout`]);
+//! - the self-motion: the three flexion axes and the pad's rolling axis about the finger's
+//!   lateral direction are parallel (a planar four-bar), so each finger keeps one motion that
+//!   moves no contact: the 17 kept rows leave the 18 finger velocities a null space. The
+//!   least-norm solution Aᵀ (A Aᵀ)⁻¹ b (Cholesky of A Aᵀ) has no component along it, and a
+//!   posture task ([`POSTURE_GAIN`]) steers along it towards the initial posture.
+//!
+//! The reference is integrated at the control rate with a closed-loop correction (−λ times the
+//! constraint residual, λ = 0.2/h) that keeps it on the contact manifold, the contact
+//! coordinates rolled by Montana's equations (14); θ̈^r by central differences. A finger that
+//! reaches a singular posture (dependent kept rows, [`SINGULAR_RATIO`]) makes the build return
+//! an error naming the finger and the time.
 
 use super::contact;
+use super::hand::ConnectionKind;
 use super::rigid::{BodyState, rotation_vector};
 use super::system::System;
 use super::trajectory::Ellipse;
 use crate::error::{Result, TendonError};
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+
+/// A finger's kept constraint rows count as dependent (a singular posture) when the smallest
+/// pivot of the Cholesky factor of A Aᵀ falls below this fraction of the largest (the ratio of
+/// the extreme singular values of the kinetic-energy-weighted A).
+pub const SINGULAR_RATIO: f64 = 1e-6;
 
 /// Gain λ_n of the posture task in the self-motion of each finger (1/s).
 pub const POSTURE_GAIN: f64 = 5.0;
@@ -42,11 +54,16 @@ pub struct Reference {
     pub residuals: Vec<f64>,
 }
 
-/// Residual of connection `c` along its constrained directions.
-fn residual(kind: super::hand::ConnectionKind, g: &contact::ContactGeom, out: &mut Vec<f64>) {
+/// Residual of connection `c` along the directions the reference holds rigid: every
+/// constrained direction but the spin of a fingerpad (see the module notes), which reads 0.
+fn residual(kind: ConnectionKind, g: &contact::ContactGeom, out: &mut Vec<f64>) {
     out.extend([g.disp.x, g.disp.y, g.disp.z]);
     for &a in kind.moment_axes() {
-        out.push(g.rot[a]);
+        out.push(if kind == ConnectionKind::SoftFinger {
+            0.0
+        } else {
+            g.rot[a]
+        });
     }
 }
 
@@ -57,7 +74,7 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
     let obj = hand.object;
     let mut st = sys.initial_state();
     let q0 = st.bodies[obj].pose.rotation;
-    let mut g = DMatrix::zeros(6 * sys.bodies(), sys.s + sys.r);
+    let mut g = sys.empty_gbar();
     let mut geoms = Vec::new();
     let mut res = Vec::new();
     let lambda = 0.2 / dt;
@@ -94,10 +111,10 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
             for row in 0..m {
                 for b in 0..3 {
                     for a in 0..6 {
-                        af[(row, 6 * b + a)] = g[(6 * (3 * f + b) + a, c0 + row)];
+                        af[(row, 6 * b + a)] = g.get(6 * (3 * f + b) + a, c0 + row);
                     }
                 }
-                let ao: f64 = (0..6).map(|a| g[(6 * obj + a, c0 + row)] * vo[a]).sum();
+                let ao: f64 = (0..6).map(|a| g.get(6 * obj + a, c0 + row) * vo[a]).sum();
                 rhs[row] = -ao - lambda * res[row];
             }
             // Kinetic-energy-weighted least-norm solution: with the object held, each finger keeps
@@ -120,49 +137,42 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                 af.view_mut((0, 6 * b + 3), (m, 3)).copy_from(&block);
                 *scale = (1.0 / body.mass.sqrt(), inv_sqrt);
             }
-            let svd = af.svd(true, true);
-            // Drop exactly the smallest singular value (the self-motion): a fixed relative
-            // tolerance would let it back in once the integration drift lifts it off zero.
-            let mut sv: Vec<f64> = svd.singular_values.iter().copied().collect();
-            sv.sort_by(f64::total_cmp);
-            let tol = (sv[0].max(1e-300) * sv[1])
-                .sqrt()
-                .max(1e-6 * sv[sv.len() - 1]);
-            let z = svd.solve(&rhs, tol).map_err(|e| {
+            // The pad is the finger's last connection and its spin its last component: leaving
+            // that row out lets the pad twist. The other m − 1 rows are independent away from
+            // singular postures, so z = Aᵀ (A Aᵀ)⁻¹ b is the least-norm solution.
+            let a = af.rows(0, m - 1);
+            let aat = a * a.transpose();
+            let singular = || {
                 TendonError::Infeasible(format!(
-                    "finger {}: the differential inverse kinematics (33) failed at t = {:.3} s: {e}",
+                    "finger {}: the differential inverse kinematics (33) is singular at t = {:.3} s (the finger reached a singular posture)",
                     f + 1,
                     k as f64 * dt
                 ))
-            })?;
-            let mut z = z;
-            // Posture task in the null space: move along the self-motion (the right singular
-            // vector v of the dropped value) to keep the finger near its initial posture,
-            // z += −λ_n (vᵀ M^(1/2) e) v with e the pose error from t = 0, λ_n = 5 /s.
-            let imin = (0..svd.singular_values.len())
-                .min_by(|&a, &b| svd.singular_values[a].total_cmp(&svd.singular_values[b]))
-                .unwrap_or(0);
-            if let Some(vt) = &svd.v_t {
-                let v = vt.row(imin).transpose();
-                let mut proj = 0.0;
-                for b in 0..3 {
-                    let j = 3 * f + b;
-                    let (body, s0) = (&hand.bodies[j], &hand.initial[j]);
-                    let rot = st.bodies[j].rotation();
-                    let ep = (st.bodies[j].position() - s0.translation.vector) * body.mass.sqrt();
-                    let er = rotation_vector(
-                        &(rot * s0.rotation.to_rotation_matrix().matrix().transpose()),
-                    );
-                    let sq = rot
-                        * Matrix3::from_diagonal(&body.inertia.map(f64::sqrt))
-                        * rot.transpose();
-                    let er = sq * er;
-                    for a in 0..3 {
-                        proj += v[6 * b + a] * ep[a] + v[6 * b + 3 + a] * er[a];
-                    }
-                }
-                z -= POSTURE_GAIN * proj * v;
+            };
+            let chol = aat.cholesky().ok_or_else(singular)?;
+            let diag = chol.l_dirty().diagonal();
+            if diag.min().is_nan() || diag.min() <= SINGULAR_RATIO * diag.max() {
+                return Err(singular());
             }
+            let mut z = a.transpose() * chol.solve(&rhs.rows(0, m - 1));
+            // Posture task in the null space (the self-motion): z −= λ_n (I − A⁺A) w with
+            // w = M^(1/2) e, e the pose error from t = 0 — a gradient step towards the initial
+            // posture that moves no contact.
+            let mut w = DVector::zeros(18);
+            for b in 0..3 {
+                let j = 3 * f + b;
+                let (body, s0) = (&hand.bodies[j], &hand.initial[j]);
+                let rot = st.bodies[j].rotation();
+                let ep = (st.bodies[j].position() - s0.translation.vector) * body.mass.sqrt();
+                let er =
+                    rotation_vector(&(rot * s0.rotation.to_rotation_matrix().matrix().transpose()));
+                let sq =
+                    rot * Matrix3::from_diagonal(&body.inertia.map(f64::sqrt)) * rot.transpose();
+                w.fixed_rows_mut::<3>(6 * b).copy_from(&ep);
+                w.fixed_rows_mut::<3>(6 * b + 3).copy_from(&(sq * er));
+            }
+            let pw = &w - a.transpose() * chol.solve(&(a * &w));
+            z -= POSTURE_GAIN * pw;
             let mut x = DVector::zeros(18);
             for b in 0..3 {
                 let (sl, ref ia) = scales[b];
@@ -238,8 +248,6 @@ mod tests {
             start: st.bodies[hand.object].position(),
         };
         let r = build(&sys, &traj, 300, 1e-3).unwrap();
-        // The first 0.3 s; over the full 3 s the residual of fingers 2 and 3 reaches 1.7e-3
-        // (see the module notes).
         assert!(
             r.states
                 .iter()

@@ -1,4 +1,4 @@
-//! Free rigid bodies, eq (17) per body, and the semi-implicit (symplectic) Euler step.
+//! Free rigid bodies, eq (17) per body.
 //!
 //! Coordinates: the velocity of body j is the twist of its barycentric frame in {P},
 //! θ̇_j = (v_j, ω_j) (barycentre velocity and angular velocity, both in {P}); its wrench F_j is the
@@ -6,11 +6,9 @@
 //! `F_j = M_j θ̈_j + C_j θ̇_j + N_j` with `M_j = blkdiag(m I, R I_B Rᵀ)`, `C_j θ̇_j = (0, ω × I ω)` and
 //! `N_j = (−m g, 0)` (gravity g), the block form (20).
 //!
-//! The step: forces at the current state, then `v ← v + h (F/m + g)`,
-//! `ω ← ω + h I⁻¹ (M − ω × I ω)`, `p ← p + h v`, `R ← exp(h ω) R`. This is symplectic Euler: for the
-//! stiff penalty springs it is stable when h ω_max < 2 for the highest contact frequency ω_max
-//! (see [`super::run`] for the figures of the default hand), and it does not add or remove energy
-//! on average, so the springs' damping is the only dissipation.
+//! The bodies are integrated together by the linearly implicit step of
+//! [`super::system::System::step`]; this module holds the body state, the inertia in {P} and
+//! the pose update.
 
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 
@@ -69,22 +67,8 @@ pub fn world_inertia(rot: &Matrix3<f64>, principal: &Vector3<f64>) -> Matrix3<f6
     rot * Matrix3::from_diagonal(principal) * rot.transpose()
 }
 
-/// One semi-implicit Euler step of length `h` under the force `f` and moment `m` (about the
-/// barycentre, {P}) plus gravity `g`.
-pub fn step(
-    s: &mut BodyState,
-    mass: f64,
-    principal: &Vector3<f64>,
-    f: &Vector3<f64>,
-    m: &Vector3<f64>,
-    g: &Vector3<f64>,
-    h: f64,
-) {
-    let rot = s.rotation();
-    let inertia = world_inertia(&rot, principal);
-    let inv = rot * Matrix3::from_diagonal(&principal.map(|x| 1.0 / x)) * rot.transpose();
-    s.v += h * (f / mass + g);
-    s.w += h * (inv * (m - s.w.cross(&(inertia * s.w))));
+/// Moves the pose by the twist over `h`: `p ← p + h v`, `R ← exp(h ω) R`.
+pub fn advance_pose(s: &mut BodyState, h: f64) {
     let p = s.position() + h * s.v;
     let q = UnitQuaternion::from_scaled_axis(h * s.w) * s.pose.rotation;
     s.pose = Isometry3::from_parts(Translation3::from(p), q);
@@ -110,39 +94,14 @@ mod tests {
     }
 
     #[test]
-    fn free_fall_and_torque_free_spin() {
+    fn poses_advance_by_the_twist() {
         let mut s = BodyState::at_rest(Isometry3::identity());
-        let g = Vector3::new(0.0, 0.0, -9.81);
-        let h = 1e-3;
-        for _ in 0..1000 {
-            step(
-                &mut s,
-                0.1,
-                &Vector3::repeat(1e-5),
-                &Vector3::zeros(),
-                &Vector3::zeros(),
-                &g,
-                h,
-            );
-        }
-        // Symplectic Euler: z = −g h² n(n+1)/2 exactly.
-        assert!((s.position().z + 9.81 * h * h * 1000.0 * 1001.0 / 2.0).abs() < 1e-9);
-        // Spin about a principal axis keeps the angular velocity and the kinetic energy.
-        let inertia = Vector3::new(1e-5, 2e-5, 3e-5);
-        let mut s = BodyState::at_rest(Isometry3::identity());
+        s.v = Vector3::new(0.1, 0.0, -0.2);
         s.w = Vector3::new(0.0, 0.0, 5.0);
         for _ in 0..1000 {
-            step(
-                &mut s,
-                0.1,
-                &inertia,
-                &Vector3::zeros(),
-                &Vector3::zeros(),
-                &Vector3::zeros(),
-                h,
-            );
+            advance_pose(&mut s, 1e-3);
         }
-        assert!((s.w - Vector3::new(0.0, 0.0, 5.0)).norm() < 1e-12);
+        assert!((s.position() - Vector3::new(0.1, 0.0, -0.2)).norm() < 1e-12);
         assert!(
             s.pose
                 .rotation

@@ -2,13 +2,12 @@
 //! followed by `control.substeps` dynamics steps (17) with the penalty contacts (8)-(10), the
 //! elastic tendons (6)-(7) and the rolling contacts (14).
 //!
-//! Step and stability: the default hand runs its dynamics at 10 kHz (1 kHz control, 10
-//! substeps). Its stiffest mode is a distal phalanx (8 g, principal inertia 2.3e-7 kg·m²) held by
-//! 5e4 N/m joint and 3e4 N/m pad springs, ω_max ≈ √(2·5e4/0.008) ≈ 3.5e3 rad/s for translation
-//! and of the same order for the rotations (lever arms of about 1 cm). Symplectic Euler is
-//! stable for h ω_max < 2; h = 0.1 ms gives h ω_max ≈ 0.35-0.5, and the damping (ratio 0.3 of
-//! each spring, explicit) adds 2ζ h ω ≈ 0.3 < 2. The motors hold the tendon rest lengths between
-//! control steps, so the tensions vary elastically within a period.
+//! Step and stability: the default hand runs its dynamics at the control rate (1 kHz, one
+//! substep) with the linearly implicit step of [`super::system::System::step`]: the penalty
+//! springs (up to 5e5 N/m on an 8 g phalanx, ω ≈ 1e4 rad/s) and the tendons are integrated
+//! implicitly, which is unconditionally stable for them and damps their unresolved oscillation;
+//! what remains explicit (geometric stiffness, gyroscopic terms, rolling) is slow at h = 1 ms.
+//! The motors hold the tendon rest lengths between control steps.
 
 use super::control::{Controller, table_one};
 use super::hand::Hand;

@@ -10,8 +10,9 @@ use super::contact::{self, ContactGeom, Damping};
 use super::hand::Hand;
 use super::montana::ContactCoords;
 use super::rigid::{self, BodyState};
+use super::sparse::{Envelope, SparseGbar};
 use super::tendons::{self, MAX_POINTS};
-use nalgebra::{DMatrix, Vector3};
+use nalgebra::Vector3;
 
 /// The simulated system (fixed data).
 #[derive(Debug, Clone)]
@@ -82,8 +83,12 @@ impl Accumulator {
 #[derive(Debug, Clone)]
 pub struct Scratch {
     geoms: Vec<ContactGeom>,
-    force: Vec<Vector3<f64>>,
-    moment: Vec<Vector3<f64>>,
+    gbar: SparseGbar,
+    env: Envelope,
+    vel: Vec<f64>,
+    rhs: Vec<f64>,
+    f0: Vec<f64>,
+    spring: Vec<(f64, f64)>,
     /// Accumulated forces of the current control interval.
     pub acc: Accumulator,
 }
@@ -134,8 +139,12 @@ impl System {
         let n = self.bodies();
         Scratch {
             geoms: Vec::with_capacity(self.hand.connections.len()),
-            force: vec![Vector3::zeros(); n],
-            moment: vec![Vector3::zeros(); n],
+            gbar: self.empty_gbar(),
+            env: self.envelope(),
+            vel: vec![0.0; 6 * n],
+            rhs: vec![0.0; 6 * n],
+            f0: vec![0.0; self.s + self.r],
+            spring: vec![(0.0, 0.0); self.s + self.r],
             acc: Accumulator::new(self),
         }
     }
@@ -175,32 +184,25 @@ impl System {
     }
 
     /// Fills Ḡ = [G T] (16) at the state with connection geometries `geoms`:
-    /// 6n × (s + r), wrenches in {P} about the barycentres (zeroed first).
-    pub fn gbar(&self, st: &State, geoms: &[ContactGeom], out: &mut DMatrix<f64>) {
-        out.fill(0.0);
-        let put =
-            |out: &mut DMatrix<f64>, b: usize, col: usize, f: &Vector3<f64>, m: &Vector3<f64>| {
-                for a in 0..3 {
-                    out[(6 * b + a, col)] += f[a];
-                    out[(6 * b + 3 + a, col)] += m[a];
-                }
-            };
+    /// 6n × (s + r), wrenches in {P} about the barycentres.
+    pub fn gbar(&self, st: &State, geoms: &[ContactGeom], out: &mut SparseGbar) {
+        out.clear();
         for (ci, (c, g)) in self.hand.connections.iter().zip(geoms).enumerate() {
             let dirs = contact::unit_directions(c.kind, &g.frame);
             let ck = st.bodies[c.body_k].position();
             for (n, (d, is_moment)) in dirs.iter().take(c.kind.components()).enumerate() {
-                let col = self.offsets[ci] + n;
+                let col = &mut out.cols[self.offsets[ci] + n];
                 let z = Vector3::zeros();
                 if *is_moment {
-                    put(out, c.body_k, col, &z, d);
+                    col.add(c.body_k, &z, d);
                     if let Some(i) = c.body_i {
-                        put(out, i, col, &z, &-d);
+                        col.add(i, &z, &-d);
                     }
                 } else {
-                    put(out, c.body_k, col, d, &(g.p_k - ck).cross(d));
+                    col.add(c.body_k, d, &(g.p_k - ck).cross(d));
                     if let Some(i) = c.body_i {
                         let pi = st.bodies[i].position();
-                        put(out, i, col, &-d, &(g.p_i - pi).cross(&-d));
+                        col.add(i, &-d, &(g.p_i - pi).cross(&-d));
                     }
                 }
             }
@@ -208,11 +210,29 @@ impl System {
         let mut pts = [(None, Vector3::zeros()); MAX_POINTS];
         for (j, route) in self.hand.tendons.iter().enumerate() {
             let n = tendons::world_points(route, &st.bodies, &mut pts);
+            let col = &mut out.cols[self.s + j];
             tendons::for_each_unit_force(&pts[..n], |b, p, u| {
                 let pb = st.bodies[b].position();
-                put(out, b, self.s + j, &u, &(p - pb).cross(&u));
+                col.add(b, &u, &(p - pb).cross(&u));
             });
         }
+    }
+
+    /// An empty Ḡ of this system.
+    pub fn empty_gbar(&self) -> SparseGbar {
+        SparseGbar::new(self.bodies(), self.s + self.r)
+    }
+
+    /// The envelope of Ḡ K̄ Ḡᵀ and of the implicit step matrix (see [`super::sparse`]).
+    pub fn envelope(&self) -> Envelope {
+        let mut sets: Vec<Vec<usize>> = Vec::new();
+        for c in &self.hand.connections {
+            sets.push(std::iter::once(c.body_k).chain(c.body_i).collect());
+        }
+        for t in &self.hand.tendons {
+            sets.push(t.points.iter().filter_map(|p| p.0).collect());
+        }
+        Envelope::for_columns(self.bodies(), sets.iter().map(|s| s.as_slice()))
     }
 
     /// Diagonal of K̄ = blkdiag(K_c, K_t) (19): the spring stiffness of every component of f̄.
@@ -237,57 +257,105 @@ impl System {
         k
     }
 
-    /// One dynamics step of length h: penalty forces (9)-(10) and elastic tendon tensions (7)
-    /// at the current state, the semi-implicit Euler step of every body, and the rolling update
-    /// (14) of every contact. Forces are added to `sc.acc`.
+    /// One dynamics step of length h, linearly implicit in the springs (implicit Euler
+    /// linearized at the state). The penalty forces (9)-(10) and elastic tensions (7) at the
+    /// state give the body wrenches F; the springs and dampers that act — those of touching
+    /// connections and taut tendons, a subset of K̄ (19) — give K = Ḡ K̄_a Ḡᵀ and D = Ḡ C_a Ḡᵀ
+    /// (the rate of every spring's extension is Ḡᵀ θ̇, dual to (16)); then
+    /// `(M + h D + h² K) Δθ̇ = h (F − C θ̇ − N − h K θ̇)` (17), `θ̇ ← θ̇ + Δθ̇`, the poses move by
+    /// h θ̇ and the contacts roll by (14). Forces at the start of the step are added to `sc.acc`.
+    ///
+    /// Stability: the stiff springs are treated implicitly, so the step is not bounded by their
+    /// frequencies (about 1e4 rad/s); what stays explicit is the change of the spring
+    /// directions (geometric stiffness, of order f/ρ for a force f over a curvature radius ρ),
+    /// the gyroscopic terms and the rolling, all slow at h ≤ 1 ms.
     pub fn step(&self, st: &mut State, sc: &mut Scratch, h: f64) {
         self.geometries(st, &mut sc.geoms);
-        sc.force.fill(Vector3::zeros());
-        sc.moment.fill(Vector3::zeros());
+        self.gbar(st, &sc.geoms, &mut sc.gbar);
+        sc.env.clear();
+        for (b, s) in st.bodies.iter().enumerate() {
+            sc.vel[6 * b..6 * b + 3].copy_from_slice(s.v.as_slice());
+            sc.vel[6 * b + 3..6 * b + 6].copy_from_slice(s.w.as_slice());
+        }
+        sc.rhs.fill(0.0);
+        let h2 = h * h;
+        // Forces at the state (f̄₀) and the active springs (k, c) of every component of f̄.
         for (ci, (c, g)) in self.hand.connections.iter().zip(&sc.geoms).enumerate() {
             let f = contact::penalty(c, &self.damping[ci], g);
-            let (fw, mw) = contact::world_force(c.kind, &g.frame, &f);
-            let k = c.body_k;
-            let mk = (g.p_k - st.bodies[k].position()).cross(&fw) + mw;
-            sc.force[k] += fw;
-            sc.moment[k] += mk;
-            if let Some(i) = c.body_i {
-                sc.force[i] -= fw;
-                sc.moment[i] -= (g.p_i - st.bodies[i].position()).cross(&fw) + mw;
-            }
             let o = self.offsets[ci];
             let m = c.kind.components();
-            for (a, v) in sc.acc.components[o..o + m].iter_mut().zip(&f) {
-                *a += v;
-            }
-            sc.acc.force[ci] += fw;
-            sc.acc.moment[ci] += mk;
+            let (p, d) = (&c.params, &self.damping[ci]);
+            let touching = if g.disp.z > 0.0 { 0.0 } else { 1.0 };
+            let normal = if f[2] > 0.0 { touching } else { 0.0 };
+            let springs = [
+                (touching * p.tangential_stiffness, touching * d.tangential),
+                (touching * p.tangential_stiffness, touching * d.tangential),
+                (normal * p.normal_stiffness, normal * d.normal),
+                (touching * p.rotational_stiffness, touching * d.rotational),
+                (touching * p.rotational_stiffness, touching * d.rotational),
+            ];
+            sc.f0[o..o + m].copy_from_slice(&f[..m]);
+            sc.spring[o..o + m].copy_from_slice(&springs[..m]);
         }
         let mut pts = [(None, Vector3::zeros()); MAX_POINTS];
         let k_t = self.hand.spec.tendons.stiffness;
         for (j, route) in self.hand.tendons.iter().enumerate() {
             let n = tendons::world_points(route, &st.bodies, &mut pts);
             let t = tendons::tension(tendons::length(&pts[..n]), st.rest[j], k_t);
-            sc.acc.tensions[j] += t;
-            if t > 0.0 {
-                tendons::for_each_unit_force(&pts[..n], |b, p, u| {
-                    let f = t * u;
-                    sc.force[b] += f;
-                    sc.moment[b] += (p - st.bodies[b].position()).cross(&f);
-                });
+            sc.f0[self.s + j] = t;
+            sc.spring[self.s + j] = (if t > 0.0 { k_t } else { 0.0 }, 0.0);
+        }
+        // For every component ∂f/∂θ = −k gᵀ: a contact spring extends at gᵀθ̇ and pushes back,
+        // a tendon (its column along the pull) shortens at gᵀθ̇ and slackens.
+        for (a, col) in sc.gbar.cols.iter().enumerate() {
+            let (k, c) = sc.spring[a];
+            col.axpy(h * sc.f0[a], &mut sc.rhs);
+            if k > 0.0 || c > 0.0 {
+                sc.env.add_outer(col, h * c + h2 * k);
+                col.axpy(-h2 * k * col.dot(&sc.vel), &mut sc.rhs);
             }
         }
-        sc.acc.steps += 1;
-        for (b, (s, body)) in st.bodies.iter_mut().zip(&self.hand.bodies).enumerate() {
-            rigid::step(
-                s,
-                body.mass,
-                &body.inertia,
-                &sc.force[b],
-                &sc.moment[b],
-                &self.gravity,
-                h,
+        for (b, (s, body)) in st.bodies.iter().zip(&self.hand.bodies).enumerate() {
+            let inertia = rigid::world_inertia(&s.rotation(), &body.inertia);
+            sc.env.add_mass(b, body.mass, &inertia);
+            let gyro = s.w.cross(&(inertia * s.w));
+            add_wrench(
+                &mut sc.rhs,
+                b,
+                &(h * body.mass * self.gravity),
+                &(-h * gyro),
             );
+        }
+        let ok = sc.env.factor();
+        debug_assert!(ok, "M + h D + h² K is positive definite");
+        sc.env.solve(&mut sc.rhs);
+        // The forces the step applied: every spring at the end of the step, f̄₀ − h k gᵀθ̇₁ −
+        // c gᵀΔθ̇ (what makes M Δθ̇ = h (Ḡ f̄ + gravity − gyroscopic) hold exactly).
+        for (a, col) in sc.gbar.cols.iter().enumerate() {
+            let (k, c) = sc.spring[a];
+            let dv = col.dot(&sc.rhs);
+            let v1 = col.dot(&sc.vel) + dv;
+            sc.f0[a] -= h * k * v1 + c * dv;
+        }
+        for (ci, (c, g)) in self.hand.connections.iter().zip(&sc.geoms).enumerate() {
+            let o = self.offsets[ci];
+            let m = c.kind.components();
+            let f = &sc.f0[o..o + m];
+            let (fw, mw) = contact::world_force(c.kind, &g.frame, f);
+            for (a, v) in sc.acc.components[o..o + m].iter_mut().zip(f) {
+                *a += v;
+            }
+            sc.acc.force[ci] += fw;
+            sc.acc.moment[ci] += (g.p_k - st.bodies[c.body_k].position()).cross(&fw) + mw;
+        }
+        for (a, t) in sc.acc.tensions.iter_mut().zip(&sc.f0[self.s..]) {
+            *a += t;
+        }
+        sc.acc.steps += 1;
+        for (b, s) in st.bodies.iter_mut().enumerate() {
+            s.v += Vector3::from_column_slice(&sc.rhs[6 * b..6 * b + 3]);
+            s.w += Vector3::from_column_slice(&sc.rhs[6 * b + 3..6 * b + 6]);
+            rigid::advance_pose(s, h);
         }
         for ((c, g), co) in self
             .hand
@@ -298,5 +366,13 @@ impl System {
         {
             contact::advance(c.kind, g, co, h);
         }
+    }
+}
+
+/// Adds the wrench (`f`, `m`) of body `b` to a 6n vector.
+fn add_wrench(x: &mut [f64], b: usize, f: &Vector3<f64>, m: &Vector3<f64>) {
+    for a in 0..3 {
+        x[6 * b + a] += f[a];
+        x[6 * b + 3 + a] += m[a];
     }
 }

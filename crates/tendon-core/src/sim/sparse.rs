@@ -1,0 +1,367 @@
+//! The wrench map Ḡ = [G T] (16) stored column by column as body blocks, and the symmetric
+//! matrices built from it — Ḡ K̄ Ḡᵀ of the K̄-weighted right inverse (21) and the matrix
+//! M + h D + h² K of the linearly implicit dynamics step — factored by an envelope (profile)
+//! Cholesky.
+//!
+//! Every column of Ḡ touches at most [`MAX_BLOCKS`] bodies (a connection two, a tendon the
+//! phalanges it crosses), so Ḡ K̄ Ḡᵀ couples body a and body b only when some column touches
+//! both. With the bodies numbered finger by finger and the object last, row i of such a matrix
+//! is zero left of `first[i]`, the first row of the lowest-numbered body coupled to body(i), and
+//! the Cholesky factor L keeps that envelope (no fill outside it): each finger is a dense
+//! 18 × 18 block and only the six object rows reach across the fingers. On the default hand this
+//! is about 1/6 of the dense factorization's work.
+
+use nalgebra::{DMatrix, Matrix3, Vector3};
+
+/// Most bodies one column of Ḡ touches.
+pub const MAX_BLOCKS: usize = 4;
+
+/// One column of Ḡ: the unit wrench (force, moment about the barycentre, {P}) on each body it
+/// touches.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Column {
+    /// Number of bodies touched.
+    pub len: usize,
+    /// The bodies touched.
+    pub body: [usize; MAX_BLOCKS],
+    /// The 6-vector of each body touched.
+    pub wrench: [[f64; 6]; MAX_BLOCKS],
+}
+
+impl Column {
+    /// Adds the wrench (`f`, `m`) on body `b` (merged with an existing block of `b`).
+    ///
+    /// # Panics
+    /// When a column would touch more than [`MAX_BLOCKS`] bodies (a hand-model invariant:
+    /// [`super::hand::Hand::build`] routes every tendon over at most three phalanges).
+    pub fn add(&mut self, b: usize, f: &Vector3<f64>, m: &Vector3<f64>) {
+        let slot = match self.body[..self.len].iter().position(|&x| x == b) {
+            Some(s) => s,
+            None => {
+                assert!(
+                    self.len < MAX_BLOCKS,
+                    "a column of Ḡ touches too many bodies"
+                );
+                self.body[self.len] = b;
+                self.wrench[self.len] = [0.0; 6];
+                self.len += 1;
+                self.len - 1
+            }
+        };
+        let w = &mut self.wrench[slot];
+        for a in 0..3 {
+            w[a] += f[a];
+            w[3 + a] += m[a];
+        }
+    }
+
+    /// gᵀ x for a vector `x` of 6 entries per body.
+    pub fn dot(&self, x: &[f64]) -> f64 {
+        let mut s = 0.0;
+        for (b, w) in self.body[..self.len].iter().zip(&self.wrench) {
+            let xb = &x[6 * b..6 * b + 6];
+            s += w.iter().zip(xb).map(|(p, q)| p * q).sum::<f64>();
+        }
+        s
+    }
+
+    /// y += a g.
+    pub fn axpy(&self, a: f64, y: &mut [f64]) {
+        for (b, w) in self.body[..self.len].iter().zip(&self.wrench) {
+            for (yi, wi) in y[6 * b..6 * b + 6].iter_mut().zip(w) {
+                *yi += a * wi;
+            }
+        }
+    }
+}
+
+/// Ḡ (6n × (s + r)) by columns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SparseGbar {
+    /// Rows 6n.
+    pub rows: usize,
+    /// The s + r columns.
+    pub cols: Vec<Column>,
+}
+
+impl SparseGbar {
+    /// An all-zero Ḡ of `bodies` bodies and `cols` columns.
+    pub fn new(bodies: usize, cols: usize) -> Self {
+        SparseGbar {
+            rows: 6 * bodies,
+            cols: vec![Column::default(); cols],
+        }
+    }
+
+    /// Clears every column.
+    pub fn clear(&mut self) {
+        for c in &mut self.cols {
+            c.len = 0;
+        }
+    }
+
+    /// Entry (row, col).
+    pub fn get(&self, row: usize, col: usize) -> f64 {
+        let c = &self.cols[col];
+        c.body[..c.len]
+            .iter()
+            .position(|&b| b == row / 6)
+            .map_or(0.0, |s| c.wrench[s][row % 6])
+    }
+
+    /// The dense matrix (tests and diagnostics).
+    pub fn to_dense(&self) -> DMatrix<f64> {
+        DMatrix::from_fn(self.rows, self.cols.len(), |i, j| self.get(i, j))
+    }
+}
+
+/// A symmetric positive definite matrix with a fixed envelope, factored in place as L Lᵀ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Envelope {
+    n: usize,
+    first: Vec<usize>,
+    /// Row-major lower triangle (entries left of `first[i]` unused).
+    a: Vec<f64>,
+}
+
+impl Envelope {
+    /// The envelope of the matrices Σ k g gᵀ over columns touching the body sets `columns`
+    /// (`bodies` bodies, 6 rows each).
+    pub fn for_columns<'a>(bodies: usize, columns: impl IntoIterator<Item = &'a [usize]>) -> Self {
+        let mut low: Vec<usize> = (0..bodies).collect();
+        for set in columns {
+            if let Some(&m) = set.iter().min() {
+                for &b in set {
+                    low[b] = low[b].min(m);
+                }
+            }
+        }
+        let n = 6 * bodies;
+        Envelope {
+            n,
+            first: (0..n).map(|i| 6 * low[i / 6]).collect(),
+            a: vec![0.0; n * n],
+        }
+    }
+
+    /// Dimension.
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// Zeroes the matrix.
+    pub fn clear(&mut self) {
+        for i in 0..self.n {
+            self.a[i * self.n + self.first[i]..=i * self.n + i].fill(0.0);
+        }
+    }
+
+    /// Adds k g gᵀ.
+    pub fn add_outer(&mut self, g: &Column, k: f64) {
+        for p in 0..g.len {
+            for q in 0..g.len {
+                let (bp, bq) = (g.body[p], g.body[q]);
+                if bq > bp {
+                    continue;
+                }
+                let (wp, wq) = (&g.wrench[p], &g.wrench[q]);
+                for (r, &x) in wp.iter().enumerate() {
+                    let i = 6 * bp + r;
+                    let cmax = if bp == bq { r + 1 } else { 6 };
+                    let row = &mut self.a[i * self.n + 6 * bq..i * self.n + 6 * bq + cmax];
+                    for (e, &y) in row.iter_mut().zip(wq) {
+                        *e += k * x * y;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Adds the mass block blkdiag(m I, J) of body `b`.
+    pub fn add_mass(&mut self, b: usize, m: f64, j: &Matrix3<f64>) {
+        for r in 0..3 {
+            let i = 6 * b + r;
+            self.a[i * self.n + i] += m;
+            for c in 0..=r {
+                let (ii, jj) = (6 * b + 3 + r, 6 * b + 3 + c);
+                self.a[ii * self.n + jj] += j[(r, c)];
+            }
+        }
+    }
+
+    /// Entry (i, j) of the lower triangle as assembled (before [`Envelope::factor`]).
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        let (i, j) = if j > i { (j, i) } else { (i, j) };
+        if j < self.first[i] {
+            0.0
+        } else {
+            self.a[i * self.n + j]
+        }
+    }
+
+    /// Factors in place; `false` when the matrix is not positive definite.
+    pub fn factor(&mut self) -> bool {
+        let n = self.n;
+        for i in 0..n {
+            let fi = self.first[i];
+            for j in fi..=i {
+                let k0 = fi.max(self.first[j]);
+                let mut s = self.a[i * n + j];
+                let (ri, rj) = (
+                    &self.a[i * n + k0..i * n + j],
+                    &self.a[j * n + k0..j * n + j],
+                );
+                s -= ri.iter().zip(rj).map(|(x, y)| x * y).sum::<f64>();
+                if j < i {
+                    self.a[i * n + j] = s / self.a[j * n + j];
+                } else if s > 0.0 && s.is_finite() {
+                    self.a[i * n + i] = s.sqrt();
+                } else {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// Solves A X = B in place for `nrhs` right-hand sides stored row by row (`x[i * nrhs + r]`
+    /// is row i of column r), after [`Envelope::factor`]; the inner loops run over the
+    /// right-hand sides.
+    pub fn solve_many(&self, x: &mut [f64], nrhs: usize) {
+        let n = self.n;
+        for i in 0..n {
+            let fi = self.first[i];
+            let (done, rest) = x.split_at_mut(i * nrhs);
+            let xi = &mut rest[..nrhs];
+            for (k, &a) in (fi..i).zip(&self.a[i * n + fi..i * n + i]) {
+                for (t, &xk) in xi.iter_mut().zip(&done[k * nrhs..k * nrhs + nrhs]) {
+                    *t -= a * xk;
+                }
+            }
+            let d = 1.0 / self.a[i * n + i];
+            xi.iter_mut().for_each(|t| *t *= d);
+        }
+        for i in (0..n).rev() {
+            let fi = self.first[i];
+            let d = 1.0 / self.a[i * n + i];
+            let (head, rest) = x.split_at_mut(i * nrhs);
+            let xi = &mut rest[..nrhs];
+            xi.iter_mut().for_each(|t| *t *= d);
+            for (k, &a) in (fi..i).zip(&self.a[i * n + fi..i * n + i]) {
+                for (t, &v) in head[k * nrhs..k * nrhs + nrhs].iter_mut().zip(xi.iter()) {
+                    *t -= a * v;
+                }
+            }
+        }
+    }
+
+    /// Solves A x = b in place (after [`Envelope::factor`]).
+    pub fn solve(&self, x: &mut [f64]) {
+        let n = self.n;
+        for i in 0..n {
+            let fi = self.first[i];
+            let row = &self.a[i * n + fi..i * n + i];
+            let s: f64 = row.iter().zip(&x[fi..i]).map(|(a, b)| a * b).sum();
+            x[i] = (x[i] - s) / self.a[i * n + i];
+        }
+        for i in (0..n).rev() {
+            x[i] /= self.a[i * n + i];
+            let xi = x[i];
+            let fi = self.first[i];
+            for (xk, a) in x[fi..i].iter_mut().zip(&self.a[i * n + fi..i * n + i]) {
+                *xk -= a * xi;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Random columns over 4 bodies with the pattern of a two-body chain and a lone body.
+    fn columns(seed: &[f64]) -> Vec<Column> {
+        let sets: [&[usize]; 6] = [&[0], &[0, 1], &[1, 2], &[0, 1, 2], &[2, 3], &[3]];
+        let mut it = seed.iter().cycle();
+        let mut cols = Vec::new();
+        for rep in 0..4 {
+            for set in sets {
+                let mut c = Column::default();
+                for &b in set {
+                    let f = Vector3::new(*it.next().unwrap(), *it.next().unwrap(), rep as f64);
+                    let m = Vector3::new(*it.next().unwrap(), 1.0, *it.next().unwrap());
+                    c.add(b, &f, &m);
+                }
+                cols.push(c);
+            }
+        }
+        cols
+    }
+
+    proptest! {
+        #[test]
+        fn envelope_cholesky_matches_the_dense_solve(
+            seed in proptest::collection::vec(-1.0f64..1.0, 40),
+            k in proptest::collection::vec(0.1f64..10.0, 24),
+            b in proptest::collection::vec(-1.0f64..1.0, 24),
+        ) {
+            let cols = columns(&seed);
+            let sets: Vec<Vec<usize>> = cols.iter().map(|c| c.body[..c.len].to_vec()).collect();
+            let mut env = Envelope::for_columns(4, sets.iter().map(|s| s.as_slice()));
+            let mut g = SparseGbar::new(4, cols.len());
+            g.cols.clone_from(&cols);
+            let gd = g.to_dense();
+            let mut dense = DMatrix::zeros(24, 24);
+            for (j, c) in cols.iter().enumerate() {
+                env.add_outer(c, k[j % k.len()]);
+                dense += k[j % k.len()] * gd.column(j) * gd.column(j).transpose();
+            }
+            let jm = Matrix3::new(2.0, 0.1, 0.0, 0.1, 1.5, 0.2, 0.0, 0.2, 1.0);
+            for body in 0..4 {
+                env.add_mass(body, 1.0, &jm);
+                let mut blk = DMatrix::zeros(6, 6);
+                blk.view_mut((0, 0), (3, 3)).fill_with_identity();
+                blk.view_mut((3, 3), (3, 3)).copy_from(&jm);
+                let mut v = dense.view_mut((6 * body, 6 * body), (6, 6));
+                v += blk;
+            }
+            for i in 0..24 {
+                for j in 0..=i {
+                    prop_assert!((env.get(i, j) - dense[(i, j)]).abs() < 1e-12);
+                }
+            }
+            prop_assert!(env.factor());
+            let mut x = b.clone();
+            env.solve(&mut x);
+            let r = &dense * DMatrix::from_column_slice(24, 1, &x)
+                - DMatrix::from_column_slice(24, 1, &b);
+            prop_assert!(r.amax() < 1e-9, "{}", r.amax());
+            // Three right-hand sides at once give the single solves.
+            let mut many: Vec<f64> = (0..24).flat_map(|i| [b[i], 1.0, -b[i]]).collect();
+            env.solve_many(&mut many, 3);
+            let mut ones = vec![1.0; 24];
+            env.solve(&mut ones);
+            for i in 0..24 {
+                prop_assert!((many[3 * i] - x[i]).abs() < 1e-12);
+                prop_assert!((many[3 * i + 1] - ones[i]).abs() < 1e-12);
+                prop_assert!((many[3 * i + 2] + x[i]).abs() < 1e-12);
+            }
+            // Column products.
+            let y: Vec<f64> = (0..24).map(|i| i as f64).collect();
+            for (j, c) in cols.iter().enumerate() {
+                let d: f64 = (0..24).map(|i| gd[(i, j)] * y[i]).sum();
+                prop_assert!((c.dot(&y) - d).abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn singular_matrices_are_refused() {
+        let mut c = Column::default();
+        c.add(0, &Vector3::x(), &Vector3::zeros());
+        let mut env = Envelope::for_columns(1, [&[0usize][..]]);
+        env.add_outer(&c, 1.0);
+        assert!(!env.factor());
+    }
+}
