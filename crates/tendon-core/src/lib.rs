@@ -16,6 +16,7 @@ pub mod error;
 pub mod feasibility;
 pub mod inverse;
 pub mod io;
+mod kernels;
 pub mod matrix;
 pub mod model;
 pub mod number;

@@ -11,7 +11,6 @@
 //! Gram-Schmidt (relative tolerance 1e-7) and the selection S of tendons kept: E then varies
 //! continuously and the optimizer's warm start (previous y) stays meaningful.
 
-use super::contact::ContactGeom;
 use super::hand::ConnectionKind;
 use super::reference::Reference;
 use super::rigid::{BodyState, rotation_vector, world_inertia};
@@ -32,13 +31,11 @@ pub struct Controller {
     opt: TensionOptimizer,
     kbar: Vec<f64>,
     selection: Vec<usize>,
-    gbar: SparseGbar,
     w: Envelope,
     x: Vec<f64>,
     gx: Vec<f64>,
     fp: Vec<f64>,
     e: DMatrix<f64>,
-    geoms: Vec<ContactGeom>,
 }
 
 /// The optimizer layout of the system: one contact per connection (`[f_x, f_y, f_z, m_z]`; the
@@ -94,15 +91,15 @@ impl Controller {
             opt: TensionOptimizer::new(&layout(sys, 1), Settings::default())?,
             kbar: sys.kbar(),
             selection: (0..sys.r).collect(),
-            gbar: sys.empty_gbar(),
             w: sys.envelope(),
             x: vec![0.0; n6 * (1 + sys.r)],
             gx: vec![0.0; 1 + sys.r],
             fp: vec![0.0; dim],
             e: DMatrix::zeros(dim, sys.r),
-            geoms: Vec::new(),
         };
-        c.distribute(sys, st, &DVector::zeros(n6))?;
+        let mut sc = sys.scratch();
+        sys.prepare(st, &mut sc);
+        c.distribute(sys, sc.geometry().1, &DVector::zeros(n6))?;
         // Pivoted Gram-Schmidt on the columns of the full E.
         let mut q: Vec<DVector<f64>> = Vec::new();
         let mut chosen = Vec::new();
@@ -172,11 +169,9 @@ impl Controller {
 
     /// f̄_p (21) and E (23) for the wrench `fb` at the state `st`, with W = Ḡ K̄ Ḡᵀ factored
     /// by the envelope Cholesky of [`super::sparse`].
-    fn distribute(&mut self, sys: &System, st: &State, fb: &DVector<f64>) -> Result<()> {
-        sys.geometries(st, &mut self.geoms);
-        sys.gbar(st, &self.geoms, &mut self.gbar);
+    fn distribute(&mut self, sys: &System, gbar: &SparseGbar, fb: &DVector<f64>) -> Result<()> {
         self.w.clear();
-        for (col, &k) in self.gbar.cols.iter().zip(&self.kbar) {
+        for (col, &k) in gbar.cols.iter().zip(&self.kbar) {
             self.w.add_outer(col, k);
         }
         if !self.w.factor() {
@@ -191,7 +186,7 @@ impl Controller {
             self.x[r * nrhs] = *v;
         }
         for (c, &j) in self.selection.iter().enumerate() {
-            let g = &self.gbar.cols[sys.s + j];
+            let g = &gbar.cols[sys.s + j];
             for (b, w) in g.body[..g.len].iter().zip(&g.wrench) {
                 for (a, v) in w.iter().enumerate() {
                     self.x[(6 * b + a) * nrhs + 1 + c] += v;
@@ -200,7 +195,7 @@ impl Controller {
         }
         self.w.solve_many(&mut self.x, nrhs);
         // f̄_p = K̄ Ḡᵀ X₀ (21) and E = S − K̄ Ḡᵀ X_sel (23).
-        for (row, (g, &k)) in self.gbar.cols.iter().zip(&self.kbar).enumerate() {
+        for (row, (g, &k)) in gbar.cols.iter().zip(&self.kbar).enumerate() {
             self.gx.fill(0.0);
             for (b, w) in g.body[..g.len].iter().zip(&g.wrench) {
                 for (a, v) in w.iter().enumerate() {
@@ -222,11 +217,13 @@ impl Controller {
     }
 
     /// One control step: the wrench (34) from the measured state `st` and the reference at step
-    /// `k`, its distribution (35) and the tensions (36) (Γ = I: τ = t).
+    /// `k`, its distribution (35) and the tensions (36) (Γ = I: τ = t). `gbar` is Ḡ at `st`
+    /// ([`System::prepare`]).
     pub fn step(
         &mut self,
         sys: &System,
         st: &State,
+        gbar: &SparseGbar,
         reference: &Reference,
         k: usize,
     ) -> Result<&TensionSolution> {
@@ -239,7 +236,7 @@ impl Controller {
             spec.kp,
             spec.kv,
         );
-        self.distribute(sys, st, &fb)?;
+        self.distribute(sys, gbar, &fb)?;
         self.opt.solve(&self.fp, self.e.as_view(), true)
     }
 }

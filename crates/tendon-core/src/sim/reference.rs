@@ -25,16 +25,19 @@
 
 use super::contact;
 use super::hand::ConnectionKind;
-use super::rigid::{BodyState, rotation_vector};
+use super::rigid::{self, BodyState, rotation_vector};
 use super::system::System;
 use super::trajectory::Ellipse;
 use crate::error::{Result, TendonError};
-use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, SMatrix, SVector, Translation3, Vector3};
 
 /// A finger's kept constraint rows count as dependent (a singular posture) when the smallest
 /// pivot of the Cholesky factor of A Aᵀ falls below this fraction of the largest (the ratio of
 /// the extreme singular values of the kinetic-energy-weighted A).
 pub const SINGULAR_RATIO: f64 = 1e-6;
+
+/// Constraint rows of a finger the reference holds: 4 + 5 + 5 + 4 less the pad spin.
+const KEPT: usize = 17;
 
 /// Gain λ_n of the posture task in the self-motion of each finger (1/s).
 pub const POSTURE_GAIN: f64 = 5.0;
@@ -90,7 +93,7 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
             w: Vector3::zeros(),
         };
         sys.geometries(&st, &mut geoms);
-        sys.gbar(&st, &geoms, &mut g);
+        sys.gbar_connections(&st, &geoms, &mut g);
         for f in 0..nf {
             let conns = 4 * f..4 * f + 4;
             let (c0, c1) = (
@@ -104,44 +107,47 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
             }
             max_residual = res.iter().fold(max_residual, |a, r| a.max(r.abs()));
             step_residual = res.iter().fold(step_residual, |a, r| a.max(r.abs()));
-            let mut af = DMatrix::zeros(m, 18);
-            let mut scales = [(0.0, Matrix3::zeros()); 3];
-            let mut rhs = DVector::zeros(m);
-            let vo = [s.v.x, s.v.y, s.v.z, 0.0, 0.0, 0.0];
-            for row in 0..m {
-                for b in 0..3 {
-                    for a in 0..6 {
-                        af[(row, 6 * b + a)] = g.get(6 * (3 * f + b) + a, c0 + row);
+            debug_assert_eq!(
+                m,
+                KEPT + 1,
+                "a finger has 4 + 5 + 5 + 4 constrained directions"
+            );
+            // The pad is the finger's last connection and its spin its last component: leaving
+            // that row out lets the pad twist, so A_f keeps KEPT rows.
+            let mut a = SMatrix::<f64, KEPT, 18>::zeros();
+            let mut rhs = SVector::<f64, KEPT>::zeros();
+            for row in 0..KEPT {
+                let col = &g.cols[c0 + row];
+                let mut ao = 0.0;
+                for (&b, w) in col.body[..col.len].iter().zip(&col.wrench) {
+                    if b == obj {
+                        ao = w[0] * s.v.x + w[1] * s.v.y + w[2] * s.v.z;
+                    } else {
+                        for (e, v) in w.iter().enumerate() {
+                            a[(row, 6 * (b - 3 * f) + e)] = *v;
+                        }
                     }
                 }
-                let ao: f64 = (0..6).map(|a| g.get(6 * obj + a, c0 + row) * vo[a]).sum();
                 rhs[row] = -ao - lambda * res[row];
             }
-            // Kinetic-energy-weighted least-norm solution: with the object held, each finger keeps
-            // one self-motion (its flexion axes and the pad's rolling axis form a planar four-bar).
+            // Kinetic-energy weighting: A M^(-1/2), the columns of each phalanx scaled by
+            // m^(-1/2) (linear) and I_w^(-1/2) (angular, world inertia).
+            let mut scales = [(0.0, Matrix3::zeros()); 3];
             for (b, scale) in scales.iter_mut().enumerate() {
                 let body = &hand.bodies[3 * f + b];
                 let rot = st.bodies[3 * f + b].rotation();
-                for a in 0..3 {
-                    let col = 6 * b + a;
-                    let s_lin = 1.0 / body.mass.sqrt();
-                    for row in 0..m {
-                        af[(row, col)] *= s_lin;
-                    }
-                }
-                // Angular columns: multiply by I_w^(-1/2) (world inertia).
+                let s_lin = 1.0 / body.mass.sqrt();
+                let mut lin = a.fixed_view_mut::<KEPT, 3>(0, 6 * b);
+                lin *= s_lin;
                 let inv_sqrt = rot
                     * Matrix3::from_diagonal(&body.inertia.map(|v| 1.0 / v.sqrt()))
                     * rot.transpose();
-                let block = af.view((0, 6 * b + 3), (m, 3)) * inv_sqrt;
-                af.view_mut((0, 6 * b + 3), (m, 3)).copy_from(&block);
-                *scale = (1.0 / body.mass.sqrt(), inv_sqrt);
+                let block = a.fixed_view::<KEPT, 3>(0, 6 * b + 3) * inv_sqrt;
+                a.fixed_view_mut::<KEPT, 3>(0, 6 * b + 3).copy_from(&block);
+                *scale = (s_lin, inv_sqrt);
             }
-            // The pad is the finger's last connection and its spin its last component: leaving
-            // that row out lets the pad twist. The other m − 1 rows are independent away from
-            // singular postures, so z = Aᵀ (A Aᵀ)⁻¹ b is the least-norm solution.
-            let a = af.rows(0, m - 1);
-            let aat = a * a.transpose();
+            // The kept rows are independent away from singular postures, so the least-norm
+            // solution is z = Aᵀ (A Aᵀ)⁻¹ b.
             let singular = || {
                 TendonError::Infeasible(format!(
                     "finger {}: the differential inverse kinematics (33) is singular at t = {:.3} s (the finger reached a singular posture)",
@@ -149,16 +155,16 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                     k as f64 * dt
                 ))
             };
-            let chol = aat.cholesky().ok_or_else(singular)?;
+            let chol = (a * a.transpose()).cholesky().ok_or_else(singular)?;
             let diag = chol.l_dirty().diagonal();
             if diag.min().is_nan() || diag.min() <= SINGULAR_RATIO * diag.max() {
                 return Err(singular());
             }
-            let mut z = a.transpose() * chol.solve(&rhs.rows(0, m - 1));
+            let mut z = a.transpose() * chol.solve(&rhs);
             // Posture task in the null space (the self-motion): z −= λ_n (I − A⁺A) w with
             // w = M^(1/2) e, e the pose error from t = 0 — a gradient step towards the initial
             // posture that moves no contact.
-            let mut w = DVector::zeros(18);
+            let mut w = SVector::<f64, 18>::zeros();
             for b in 0..3 {
                 let j = 3 * f + b;
                 let (body, s0) = (&hand.bodies[j], &hand.initial[j]);
@@ -171,9 +177,9 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                 w.fixed_rows_mut::<3>(6 * b).copy_from(&ep);
                 w.fixed_rows_mut::<3>(6 * b + 3).copy_from(&(sq * er));
             }
-            let pw = &w - a.transpose() * chol.solve(&(a * &w));
+            let pw = w - a.transpose() * chol.solve(&(a * w));
             z -= POSTURE_GAIN * pw;
-            let mut x = DVector::zeros(18);
+            let mut x = SVector::<f64, 18>::zeros();
             for b in 0..3 {
                 let (sl, ref ia) = scales[b];
                 for a in 0..3 {
@@ -190,20 +196,20 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
         }
         states.push(st.bodies.clone());
         residuals.push(step_residual);
-        // Roll the contacts and move the phalanges over one period.
-        sys.geometries(&st, &mut geoms);
+        // Roll the contacts (the geometry is that of this step, with the relative angular
+        // velocity of the new twists) and move the phalanges over one period.
         for ((c, gm), co) in hand
             .connections
             .iter()
-            .zip(&geoms)
+            .zip(geoms.iter_mut())
             .zip(st.coords.iter_mut())
         {
+            let wi = c.body_i.map_or(Vector3::zeros(), |i| st.bodies[i].w);
+            gm.omega = gm.frame.transpose() * (st.bodies[c.body_k].w - wi);
             contact::advance(c.kind, gm, co, dt);
         }
         for b in st.bodies.iter_mut().take(3 * nf) {
-            let p = b.position() + dt * b.v;
-            let q = UnitQuaternion::from_scaled_axis(dt * b.w) * b.pose.rotation;
-            b.pose = Isometry3::from_parts(Translation3::from(p), q);
+            rigid::advance_pose(b, dt);
         }
     }
     let acc = (0..=steps)

@@ -205,11 +205,13 @@ pub fn simulate_with_progress(
         residuals: vec![0.0],
     };
     for _ in 0..(opts.preload / dt).round() as usize {
-        let sol = ctl.step(&sys, &st, &hold, 0)?;
+        sys.prepare(&st, &mut sc);
+        let sol = ctl.step(&sys, &st, sc.geometry().1, &hold, 0)?;
         for (j, &t) in sol.tensions.iter().enumerate() {
             st.rest[j] = sys.tendon_length(&st, j) - t / k_t;
         }
-        for _ in 0..sub {
+        sys.step_prepared(&mut st, &mut sc, h);
+        for _ in 1..sub {
             sys.step(&mut st, &mut sc, h);
         }
     }
@@ -224,7 +226,11 @@ pub fn simulate_with_progress(
     let obj = hand.object;
     for k in 0..steps {
         let t0 = Instant::now();
-        let sol = ctl.step(&sys, &st, &reference, k)?;
+        sys.prepare(&st, &mut sc);
+        for g in sc.geometry().0 {
+            max_pen = max_pen.max(-g.disp.z);
+        }
+        let sol = ctl.step(&sys, &st, sc.geometry().1, &reference, k)?;
         let el = t0.elapsed().as_secs_f64() * 1e6;
         solve_total += el;
         solve_max = solve_max.max(el);
@@ -242,7 +248,8 @@ pub fn simulate_with_progress(
             st.rest[j] = sys.tendon_length(&st, j) - t / k_t;
         }
         sc.acc.clear();
-        for _ in 0..sub {
+        sys.step_prepared(&mut st, &mut sc, h);
+        for _ in 1..sub {
             sys.step(&mut st, &mut sc, h);
         }
         let n = sc.acc.steps as f64;
@@ -253,11 +260,6 @@ pub fn simulate_with_progress(
             .zip(&sys.offsets)
             .map(|(c, &o)| table_one(c.kind, &c.params, &forces[o..o + c.kind.components()]))
             .collect();
-        let mut geoms = Vec::new();
-        sys.geometries(&st, &mut geoms);
-        for g in &geoms {
-            max_pen = max_pen.max(-g.disp.z);
-        }
         let ob = &st.bodies[obj];
         if !ob.position().iter().all(|v| v.is_finite()) {
             return Err(TendonError::Solver(format!(
@@ -290,6 +292,10 @@ pub fn simulate_with_progress(
             poses: st.bodies.iter().map(|b| b.pose).collect(),
         });
         progress(k + 1, steps);
+    }
+    sys.prepare(&st, &mut sc);
+    for g in sc.geometry().0 {
+        max_pen = max_pen.max(-g.disp.z);
     }
     let wall = start.elapsed().as_secs_f64();
     let summary = summarize(

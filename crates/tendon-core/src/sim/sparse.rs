@@ -11,6 +11,7 @@
 //! 18 × 18 block and only the six object rows reach across the fingers. On the default hand this
 //! is about 1/6 of the dense factorization's work.
 
+use crate::kernels::{dot, simd_available, with_simd};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// Most bodies one column of Ḡ touches.
@@ -122,6 +123,8 @@ pub struct Envelope {
     first: Vec<usize>,
     /// Row-major lower triangle (entries left of `first[i]` unused).
     a: Vec<f64>,
+    /// Whether the AVX2/FMA kernels run ([`crate::kernels::simd_available`]).
+    simd: bool,
 }
 
 impl Envelope {
@@ -141,6 +144,7 @@ impl Envelope {
             n,
             first: (0..n).map(|i| 6 * low[i / 6]).collect(),
             a: vec![0.0; n * n],
+            simd: simd_available(),
         }
     }
 
@@ -201,57 +205,22 @@ impl Envelope {
 
     /// Factors in place; `false` when the matrix is not positive definite.
     pub fn factor(&mut self) -> bool {
-        let n = self.n;
-        for i in 0..n {
-            let fi = self.first[i];
-            for j in fi..=i {
-                let k0 = fi.max(self.first[j]);
-                let mut s = self.a[i * n + j];
-                let (ri, rj) = (
-                    &self.a[i * n + k0..i * n + j],
-                    &self.a[j * n + k0..j * n + j],
-                );
-                s -= ri.iter().zip(rj).map(|(x, y)| x * y).sum::<f64>();
-                if j < i {
-                    self.a[i * n + j] = s / self.a[j * n + j];
-                } else if s > 0.0 && s.is_finite() {
-                    self.a[i * n + i] = s.sqrt();
-                } else {
-                    return false;
-                }
-            }
+        let (n, first, a) = (self.n, &self.first, &mut self.a);
+        if self.simd {
+            with_simd(|| factor_envelope(n, first, a))
+        } else {
+            factor_envelope(n, first, a)
         }
-        true
     }
 
     /// Solves A X = B in place for `nrhs` right-hand sides stored row by row (`x[i * nrhs + r]`
     /// is row i of column r), after [`Envelope::factor`]; the inner loops run over the
     /// right-hand sides.
     pub fn solve_many(&self, x: &mut [f64], nrhs: usize) {
-        let n = self.n;
-        for i in 0..n {
-            let fi = self.first[i];
-            let (done, rest) = x.split_at_mut(i * nrhs);
-            let xi = &mut rest[..nrhs];
-            for (k, &a) in (fi..i).zip(&self.a[i * n + fi..i * n + i]) {
-                for (t, &xk) in xi.iter_mut().zip(&done[k * nrhs..k * nrhs + nrhs]) {
-                    *t -= a * xk;
-                }
-            }
-            let d = 1.0 / self.a[i * n + i];
-            xi.iter_mut().for_each(|t| *t *= d);
-        }
-        for i in (0..n).rev() {
-            let fi = self.first[i];
-            let d = 1.0 / self.a[i * n + i];
-            let (head, rest) = x.split_at_mut(i * nrhs);
-            let xi = &mut rest[..nrhs];
-            xi.iter_mut().for_each(|t| *t *= d);
-            for (k, &a) in (fi..i).zip(&self.a[i * n + fi..i * n + i]) {
-                for (t, &v) in head[k * nrhs..k * nrhs + nrhs].iter_mut().zip(xi.iter()) {
-                    *t -= a * v;
-                }
-            }
+        if self.simd {
+            with_simd(|| solve_envelope(self.n, &self.first, &self.a, x, nrhs))
+        } else {
+            solve_envelope(self.n, &self.first, &self.a, x, nrhs)
         }
     }
 
@@ -261,7 +230,7 @@ impl Envelope {
         for i in 0..n {
             let fi = self.first[i];
             let row = &self.a[i * n + fi..i * n + i];
-            let s: f64 = row.iter().zip(&x[fi..i]).map(|(a, b)| a * b).sum();
+            let s = dot(row, &x[fi..i]);
             x[i] = (x[i] - s) / self.a[i * n + i];
         }
         for i in (0..n).rev() {
@@ -270,6 +239,57 @@ impl Envelope {
             let fi = self.first[i];
             for (xk, a) in x[fi..i].iter_mut().zip(&self.a[i * n + fi..i * n + i]) {
                 *xk -= a * xi;
+            }
+        }
+    }
+}
+
+/// The envelope Cholesky of [`Envelope::factor`] (`a` row-major n × n, row i from `first[i]`).
+#[inline(always)]
+fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
+    for i in 0..n {
+        let fi = first[i];
+        for j in fi..=i {
+            let k0 = fi.max(first[j]);
+            let mut s = a[i * n + j];
+            let (ri, rj) = (&a[i * n + k0..i * n + j], &a[j * n + k0..j * n + j]);
+            s -= dot(ri, rj);
+            if j < i {
+                a[i * n + j] = s / a[j * n + j];
+            } else if s > 0.0 && s.is_finite() {
+                a[i * n + i] = s.sqrt();
+            } else {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// The multi-right-hand-side solve of [`Envelope::solve_many`].
+#[inline(always)]
+fn solve_envelope(n: usize, first: &[usize], a: &[f64], x: &mut [f64], nrhs: usize) {
+    for i in 0..n {
+        let fi = first[i];
+        let (done, rest) = x.split_at_mut(i * nrhs);
+        let xi = &mut rest[..nrhs];
+        for (k, &l) in (fi..i).zip(&a[i * n + fi..i * n + i]) {
+            for (t, &xk) in xi.iter_mut().zip(&done[k * nrhs..k * nrhs + nrhs]) {
+                *t -= l * xk;
+            }
+        }
+        let d = 1.0 / a[i * n + i];
+        xi.iter_mut().for_each(|t| *t *= d);
+    }
+    for i in (0..n).rev() {
+        let fi = first[i];
+        let d = 1.0 / a[i * n + i];
+        let (head, rest) = x.split_at_mut(i * nrhs);
+        let xi = &mut rest[..nrhs];
+        xi.iter_mut().for_each(|t| *t *= d);
+        for (k, &l) in (fi..i).zip(&a[i * n + fi..i * n + i]) {
+            for (t, &v) in head[k * nrhs..k * nrhs + nrhs].iter_mut().zip(xi.iter()) {
+                *t -= l * v;
             }
         }
     }

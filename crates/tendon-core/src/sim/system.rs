@@ -79,6 +79,13 @@ impl Accumulator {
     }
 }
 
+impl Scratch {
+    /// The connection geometries and Ḡ of the last [`System::prepare`].
+    pub fn geometry(&self) -> (&[ContactGeom], &SparseGbar) {
+        (&self.geoms, &self.gbar)
+    }
+}
+
 /// Scratch buffers of a dynamics step.
 #[derive(Debug, Clone)]
 pub struct Scratch {
@@ -186,6 +193,20 @@ impl System {
     /// Fills Ḡ = [G T] (16) at the state with connection geometries `geoms`:
     /// 6n × (s + r), wrenches in {P} about the barycentres.
     pub fn gbar(&self, st: &State, geoms: &[ContactGeom], out: &mut SparseGbar) {
+        self.gbar_connections(st, geoms, out);
+        let mut pts = [(None, Vector3::zeros()); MAX_POINTS];
+        for (j, route) in self.hand.tendons.iter().enumerate() {
+            let n = tendons::world_points(route, &st.bodies, &mut pts);
+            let col = &mut out.cols[self.s + j];
+            tendons::for_each_unit_force(&pts[..n], |b, p, u| {
+                let pb = st.bodies[b].position();
+                col.add(b, &u, &(p - pb).cross(&u));
+            });
+        }
+    }
+
+    /// The contact columns G of Ḡ (clears every column; the tendon columns stay zero).
+    pub fn gbar_connections(&self, st: &State, geoms: &[ContactGeom], out: &mut SparseGbar) {
         out.clear();
         for (ci, (c, g)) in self.hand.connections.iter().zip(geoms).enumerate() {
             let dirs = contact::unit_directions(c.kind, &g.frame);
@@ -206,15 +227,6 @@ impl System {
                     }
                 }
             }
-        }
-        let mut pts = [(None, Vector3::zeros()); MAX_POINTS];
-        for (j, route) in self.hand.tendons.iter().enumerate() {
-            let n = tendons::world_points(route, &st.bodies, &mut pts);
-            let col = &mut out.cols[self.s + j];
-            tendons::for_each_unit_force(&pts[..n], |b, p, u| {
-                let pb = st.bodies[b].position();
-                col.add(b, &u, &(p - pb).cross(&u));
-            });
         }
     }
 
@@ -270,8 +282,19 @@ impl System {
     /// directions (geometric stiffness, of order f/ρ for a force f over a curvature radius ρ),
     /// the gyroscopic terms and the rolling, all slow at h ≤ 1 ms.
     pub fn step(&self, st: &mut State, sc: &mut Scratch, h: f64) {
+        self.prepare(st, sc);
+        self.step_prepared(st, sc, h);
+    }
+
+    /// Evaluates the connection geometries and Ḡ at the state into `sc` (the controller at
+    /// the same instant reads them through [`Scratch::geometry`]).
+    pub fn prepare(&self, st: &State, sc: &mut Scratch) {
         self.geometries(st, &mut sc.geoms);
         self.gbar(st, &sc.geoms, &mut sc.gbar);
+    }
+
+    /// [`System::step`] after [`System::prepare`] at the same state.
+    pub fn step_prepared(&self, st: &mut State, sc: &mut Scratch, h: f64) {
         sc.env.clear();
         for (b, s) in st.bodies.iter().enumerate() {
             sc.vel[6 * b..6 * b + 3].copy_from_slice(s.v.as_slice());

@@ -17,6 +17,7 @@ use super::barrier::Barrier;
 use super::constraints::{Contact, MAX_LOCAL, Tendon};
 use super::layout::{ConstraintKind, ConstraintRef, ProblemLayout};
 use crate::error::{Result, TendonError};
+use crate::kernels::{axpy, dot, simd_available, with_simd};
 use crate::model::ForceDistribution;
 use nalgebra::{DMatrix, DMatrixView};
 use serde::{Deserialize, Serialize};
@@ -919,36 +920,6 @@ fn check_len(what: &str, expected: usize, found: usize) -> Result<()> {
     }
 }
 
-/// Σ aᵢbᵢ over the shorter length, with four independent partial sums: a single running sum
-/// is bound by the latency of the floating-point add (one term per four cycles or so), which made
-/// the short products of the Cholesky factorization, the triangular solves and E·Δy slow.
-#[inline(always)]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = ca
-        .remainder()
-        .iter()
-        .zip(cb.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    let mut acc = [0.0; 4];
-    for (x, y) in ca.zip(cb) {
-        for k in 0..4 {
-            acc[k] += x[k] * y[k];
-        }
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
-}
-
-#[inline(always)]
-fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += s * xi;
-    }
-}
-
 /// Cholesky factor L of `a + shift·I`, reading the lower triangle of the column-major `a`
 /// (`a[j*n + i]` = A[i][j], i ≥ j) and writing L row-major (`l[i*n + k]` = L[i][k], k ≤ i) so
 /// that every inner product runs over contiguous memory. Column by column (Cholesky–Crout):
@@ -1005,26 +976,6 @@ fn gram_lower(h: &mut [f64], e: usize, et: &[f64], rows: &[usize], terms: &[f64]
     }
 }
 
-/// Runs `f` compiled for AVX2 and FMA (x86_64; the caller has checked [`simd_available`]):
-/// `f` and the `#[inline(always)]` kernels it calls are inlined into a function with those
-/// target features.
-#[inline(always)]
-fn with_simd<R>(f: impl FnOnce() -> R) -> R {
-    #[cfg(target_arch = "x86_64")]
-    {
-        // SAFETY: called only when `simd` is set, i.e. the CPU reports AVX2 and FMA.
-        unsafe { avx2_fma(f) }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    f()
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn avx2_fma<R>(f: impl FnOnce() -> R) -> R {
-    f()
-}
-
 /// `out = base + E v` (or `E v` without `base`), E given as `et` = Eᵀ (row i of E at
 /// `et[i*e..(i+1)*e]`); the `simd` path as in [`gram_lower`].
 fn mul_e(et: &[f64], e: usize, v: &[f64], base: Option<&[f64]>, out: &mut [f64], simd: bool) {
@@ -1057,18 +1008,6 @@ fn mul_et(et: &[f64], e: usize, g: &[f64], out: &mut [f64], simd: bool) {
         with_simd(|| kernel(et, e, g, out));
     } else {
         kernel(et, e, g, out);
-    }
-}
-
-/// Whether the CPU supports the `simd` path of [`gram_lower`].
-fn simd_available() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
     }
 }
 

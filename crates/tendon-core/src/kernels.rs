@@ -1,0 +1,66 @@
+//! Small dense kernels shared by the real-time solvers (the tension optimizer and the
+//! simulation's envelope Cholesky): inner products with independent partial sums, and a switch
+//! that runs a closure compiled for AVX2 and FMA when the CPU has them.
+
+/// Σ aᵢbᵢ over the shorter length, with four independent partial sums: a single running sum
+/// is bound by the latency of the floating-point add (one term per four cycles or so), which made
+/// the short products of the Cholesky factorization, the triangular solves and E·Δy slow.
+#[inline(always)]
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    let mut acc = [0.0; 4];
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// y += s x.
+#[inline(always)]
+pub(crate) fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += s * xi;
+    }
+}
+
+/// Runs `f` compiled for AVX2 and FMA (x86_64; the caller has checked [`simd_available`]; elsewhere `f` itself):
+/// `f` and the `#[inline(always)]` kernels it calls are inlined into a function with those
+/// target features.
+#[inline(always)]
+pub(crate) fn with_simd<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        // SAFETY: called only when `simd` is set, i.e. the CPU reports AVX2 and FMA.
+        unsafe { avx2_fma(f) }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    f()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn avx2_fma<R>(f: impl FnOnce() -> R) -> R {
+    f()
+}
+
+/// Whether the CPU supports AVX2 and FMA (the [`with_simd`] path).
+pub(crate) fn simd_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
