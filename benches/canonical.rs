@@ -1,6 +1,10 @@
-//! Canonical forms (Ludvig Algorithm 3) per second for n ≤ 4, m ≤ 2n, with the reusable
-//! allocation-free workspace (`Canonicalizer`) and with the allocating public `canonical()`.
-//! Target: at least 5 million per second per core.
+//! Canonical forms (Ludvig Algorithm 3) per second for n ≤ 4, m ≤ 2n, on 1000 random normalized
+//! matrices per size (entries uniform in {-1, 0, 1}, zero and repeated rows included), with the
+//! reusable allocation-free workspace (`Canonicalizer`: each item yields the canonical matrix, the
+//! tendon permutation and the joint flips) and with the allocating public `canonical()` (which adds
+//! the code strings). Target: at least 5 million per second per core. `general` is the same
+//! workspace forced onto its general path (used above 8 tendons or 5 joints), the baseline of the
+//! fast path in the same run.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use rand::{Rng, SeedableRng, rngs::StdRng};
@@ -26,14 +30,24 @@ fn bench(c: &mut Criterion) {
     for (n, m) in [(3usize, 4usize), (3, 6), (4, 5), (4, 8)] {
         let mats = random_matrices(n, m);
         let mut work = Canonicalizer::new();
-        group.bench_function(format!("workspace n={n} m={m}"), |b| {
-            b.iter(|| {
-                for a in &mats {
-                    work.canonicalize(m, n, black_box(a.entries())).unwrap();
-                    black_box(work.flips());
-                }
-            })
-        });
+        let mut out = vec![0i8; m * n];
+        type Run = fn(&mut Canonicalizer, usize, usize, &[i8]) -> tendon_core::Result<()>;
+        let paths: [(&str, Run); 2] = [
+            ("workspace", Canonicalizer::canonicalize),
+            ("general", Canonicalizer::canonicalize_general),
+        ];
+        for (name, run) in paths {
+            group.bench_function(format!("{name} n={n} m={m}"), |b| {
+                b.iter(|| {
+                    for a in &mats {
+                        let entries = black_box(a.entries());
+                        run(&mut work, m, n, entries).unwrap();
+                        work.write_canonical(entries, &mut out);
+                        black_box((&out, work.permutation(), work.flips()));
+                    }
+                })
+            });
+        }
         group.bench_function(format!("canonical() n={n} m={m}"), |b| {
             b.iter(|| {
                 for a in &mats {

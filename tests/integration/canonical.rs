@@ -2,7 +2,7 @@
 
 use proptest::prelude::*;
 use tendon_core::NormalizedMatrix;
-use tendon_core::canonical::{self, GroupElement, codes};
+use tendon_core::canonical::{self, Canonicalizer, GroupElement, codes};
 
 fn mat(rows: &[&[i8]]) -> NormalizedMatrix {
     NormalizedMatrix::from_rows(&rows.iter().map(|r| r.to_vec()).collect::<Vec<_>>()).unwrap()
@@ -149,5 +149,42 @@ proptest! {
         prop_assert_eq!(fa, is_feasible_exact(&b).unwrap());
         prop_assert_eq!(fa, is_feasible_exact(&c).unwrap());
         prop_assert_eq!(fa, is_feasible_general(&c).unwrap());
+    }
+}
+
+/// The canonical matrix and group element of the last call of `work` on `a`.
+fn result_of(work: &Canonicalizer, a: &NormalizedMatrix) -> (Vec<i8>, GroupElement) {
+    let mut out = vec![0; a.m() * a.n()];
+    work.write_canonical(a.entries(), &mut out);
+    let element = GroupElement {
+        permutation: work.permutation().iter().map(|&j| usize::from(j)).collect(),
+        flips: (0..a.n())
+            .map(|i| if work.flips() >> i & 1 == 1 { -1 } else { 1 })
+            .collect(),
+    };
+    (out, element)
+}
+
+fn fast_path_matrix() -> impl Strategy<Value = NormalizedMatrix> {
+    (1usize..=8, 1usize..=5).prop_flat_map(|(m, n)| {
+        proptest::collection::vec(-1i8..=1, m * n)
+            .prop_map(move |e| NormalizedMatrix::new(m, n, e).unwrap())
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(3000))]
+    /// The fast path (m ≤ 8, n ≤ 5) and the general path give the same canonical matrix, and
+    /// each its own group element maps the input to it.
+    #[test]
+    fn fast_path_equals_general_path(a in fast_path_matrix()) {
+        let mut work = Canonicalizer::new();
+        work.canonicalize(a.m(), a.n(), a.entries()).unwrap();
+        let (fast, fast_element) = result_of(&work, &a);
+        work.canonicalize_general(a.m(), a.n(), a.entries()).unwrap();
+        let (general, general_element) = result_of(&work, &a);
+        prop_assert_eq!(&fast, &general);
+        prop_assert_eq!(fast_element.apply(&a).unwrap().entries().to_vec(), fast);
+        prop_assert_eq!(general_element.apply(&a).unwrap().entries().to_vec(), general);
     }
 }

@@ -19,6 +19,7 @@
 //! elements in the integration tests.
 
 mod search;
+mod small;
 
 pub use search::{Canonicalizer, MAX_JOINTS, digit};
 

@@ -11,7 +11,12 @@
 //! largest rows `1..k` all yield the same sorted prefix list, so only those survive to joint
 //! `k + 1` (a breadth-first search over flip prefixes with pruning). A joint column of zeros is
 //! never flipped (both signs give the same matrix).
+//!
+//! Matrices with at most 8 tendons and 5 joints go to the fast path of the `small` module, which
+//! uses the same order but picks the candidate flips from the largest tendon and compares whole
+//! sorted sequences as packed integers.
 
+use super::small::{self, SMALL_M, SMALL_N};
 use crate::error::{Result, TendonError};
 
 /// Largest number of joints the canonicalizer accepts (flips are kept in a `u64` bit mask).
@@ -72,7 +77,6 @@ pub struct Canonicalizer {
     best: Vec<u64>,
     tmp_keys: Vec<u64>,
     tmp_order: Vec<u16>,
-    small: Small,
     /// Result of the last call: tendon order and flip mask.
     order: Vec<u16>,
     flip_mask: u64,
@@ -86,7 +90,29 @@ impl Canonicalizer {
 
     /// Computes the canonical form of the m×n matrix with row-major `entries` (each in {-1,0,1}).
     /// Errors when the shape is empty, the entries do not fit it, `m > 65535` or `n > 64`.
+    /// Matrices with at most 8 tendons and 5 joints take the fast path (module docs), larger
+    /// ones the general breadth-first search.
     pub fn canonicalize(&mut self, m: usize, n: usize, entries: &[i8]) -> Result<()> {
+        self.check(m, n, entries)?;
+        if m <= SMALL_M && n <= SMALL_N {
+            self.flip_mask = small::run(m, n, entries, &mut self.order);
+        } else {
+            self.general(entries);
+        }
+        Ok(())
+    }
+
+    /// As [`canonicalize`](Self::canonicalize), always with the general path (the cross-check
+    /// and benchmark baseline of the fast path). Ties may be broken differently, the canonical
+    /// matrix is the same.
+    pub fn canonicalize_general(&mut self, m: usize, n: usize, entries: &[i8]) -> Result<()> {
+        self.check(m, n, entries)?;
+        self.general(entries);
+        Ok(())
+    }
+
+    /// Validates the shape and records it.
+    fn check(&mut self, m: usize, n: usize, entries: &[i8]) -> Result<()> {
         if m == 0 || n == 0 || entries.len() != m * n {
             return Err(TendonError::Dimension {
                 what: format!("entries of a {m}x{n} matrix"),
@@ -101,11 +127,6 @@ impl Canonicalizer {
         }
         self.m = m;
         self.n = n;
-        if m <= SMALL_M && n <= SMALL_N {
-            self.flip_mask = self.small.run(m, n, entries, &mut self.order);
-            return Ok(());
-        }
-        self.general(entries);
         Ok(())
     }
 
@@ -226,158 +247,5 @@ fn sort_descending(keys: &mut [u64], order: &mut [u16]) {
         }
         keys[q] = key;
         order[q] = who;
-    }
-}
-
-/// Largest m of the small fast path (block signatures fit `u64`: `(m+1)^(2m) < 2^64`).
-const SMALL_M: usize = 8;
-/// Largest n of the small fast path (prefix keys `< 3ⁿ` fit the rank table).
-const SMALL_N: usize = 5;
-const SMALL_KEYS: usize = 243;
-
-/// The fast path for `m ≤ 8`, `n ≤ 5` with fixed-size state and no sorting per candidate.
-///
-/// All flip prefixes that survive joint `k` share one sorted list of k-digit prefixes, hence one
-/// ordered block structure (tendons with equal prefix). Row `k + 1` of a child is, block by block,
-/// `2^p 1^q 0^z` (p, q = tendons whose next digit is 2, 1), so children compare by the base-`(m+1)²`
-/// number whose digits are `p·(m+1) + q`, first block most significant: one add per tendon and
-/// sign instead of a sort. The refined block structure is derived from one survivor in `O(m)`.
-#[derive(Debug, Clone)]
-struct Small {
-    masks: [[u32; 32]; 2],
-    keys: [[[u8; SMALL_M]; 32]; 2],
-    rank: [u8; SMALL_KEYS],
-}
-
-impl Default for Small {
-    fn default() -> Self {
-        Small {
-            masks: [[0; 32]; 2],
-            keys: [[[0; SMALL_M]; 32]; 2],
-            rank: [0; SMALL_KEYS],
-        }
-    }
-}
-
-impl Small {
-    /// Canonicalizes; writes the tendon order into `order` and returns the flip mask.
-    fn run(&mut self, m: usize, n: usize, entries: &[i8], order: &mut Vec<u16>) -> u64 {
-        let base = ((m + 1) * (m + 1)) as u64;
-        let mut w1 = [0u64; SMALL_M];
-        // Distinct prefix keys of the survivors, descending.
-        let mut distinct = [0u8; SMALL_M];
-        let mut blocks = 1;
-        let mut len = 1;
-        let mut cur = 0;
-        self.masks[0][0] = 0;
-        self.keys[0][0] = [0; SMALL_M];
-        self.rank[0] = 0;
-        for k in 0..n {
-            let mut w = 1u64;
-            for r in (0..blocks).rev() {
-                w1[r] = w;
-                w *= base;
-            }
-            // Per tendon: multiplier of its block weight and next digit, for each sign.
-            let mut mul = [[0u64; SMALL_M]; 2];
-            let mut dig = [[0u8; SMALL_M]; 2];
-            let mut zero_column = true;
-            for j in 0..m {
-                let e = entries[j * n + k];
-                zero_column &= e == 0;
-                for (f, flip) in [false, true].into_iter().enumerate() {
-                    let d = digit(e, flip);
-                    dig[f][j] = d as u8;
-                    mul[f][j] = [0, 1, m as u64 + 1][d as usize];
-                }
-            }
-            let nxt = 1 - cur;
-            let mut best = 0u64;
-            let mut next = 0;
-            for c in 0..len {
-                let keys = self.keys[cur][c];
-                let mut sigs = [0u64; 2];
-                for j in 0..m {
-                    let w = w1[usize::from(self.rank[usize::from(keys[j])])];
-                    sigs[0] += w * mul[0][j];
-                    sigs[1] += w * mul[1][j];
-                }
-                for f in 0..2 {
-                    let sig = sigs[f];
-                    if (f == 1 && zero_column) || (next > 0 && sig < best) {
-                        continue;
-                    }
-                    if next == 0 || sig > best {
-                        best = sig;
-                        next = 0;
-                    }
-                    self.masks[nxt][next] = self.masks[cur][c] | ((f as u32) << k);
-                    let child = &mut self.keys[nxt][next];
-                    for j in 0..m {
-                        child[j] = keys[j] * 3 + dig[f][j];
-                    }
-                    next += 1;
-                }
-            }
-            // Refine the blocks: digits present per old block, from the first survivor.
-            let mut present = [0u8; SMALL_M];
-            let first = self.keys[nxt][0];
-            for j in 0..m {
-                present[usize::from(self.rank[usize::from(first[j] / 3)])] |= 1 << (first[j] % 3);
-            }
-            let mut refined = [0u8; SMALL_M];
-            let mut count = 0;
-            for r in 0..blocks {
-                for d in [2u8, 1, 0] {
-                    if present[r] >> d & 1 == 1 {
-                        refined[count] = distinct[r] * 3 + d;
-                        count += 1;
-                    }
-                }
-            }
-            for (r, &key) in refined[..count].iter().enumerate() {
-                self.rank[usize::from(key)] = r as u8;
-            }
-            distinct = refined;
-            blocks = count;
-            cur = nxt;
-            len = next;
-        }
-        let keys = self.keys[cur][0];
-        order.clear();
-        order.extend((0..m).map(|j| j as u16));
-        order.sort_by(|&a, &b| keys[usize::from(b)].cmp(&keys[usize::from(a)]));
-        u64::from(self.masks[cur][0])
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The canonical entries of `entries` after the last call.
-    fn result(w: &Canonicalizer, entries: &[i8]) -> Vec<i8> {
-        let mut out = vec![0; entries.len()];
-        w.write_canonical(entries, &mut out);
-        out
-    }
-
-    #[test]
-    fn small_path_agrees_with_general_path() {
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut w = Canonicalizer::new();
-        for _ in 0..3000 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let (m, n) = (1 + (state % 8) as usize, 1 + (state >> 8) as usize % 5);
-            let entries: Vec<i8> = (0..m * n)
-                .map(|k| ((state >> (16 + k % 40)) % 3) as i8 - 1)
-                .collect();
-            w.canonicalize(m, n, &entries).unwrap();
-            let small = result(&w, &entries);
-            w.general(&entries);
-            assert_eq!(small, result(&w, &entries), "{m}x{n} {entries:?}");
-        }
     }
 }

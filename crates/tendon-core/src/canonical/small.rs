@@ -1,0 +1,231 @@
+//! The fast path of [`Canonicalizer`](super::Canonicalizer) for at most [`SMALL_M`] = 8 tendons and
+//! [`SMALL_N`] = 5 joints: fixed-size state on the stack and branch-free sorting networks.
+//!
+//! Method: the breadth-first search over flip prefixes of [`Canonicalizer`](super::Canonicalizer).
+//! All flip prefixes that survive joint `k` give the same rows `1..k` of `C` (eq 30), hence the
+//! same descending list of the tendons' `k`-digit prefix codes (base 3, eq 31, joint 1 most
+//! significant). Row `k + 1` of a child (sign `σ` of joint `k + 1`) is read off the descending
+//! sort of its children's codes `3·prefix + digit`; since the prefixes agree position by
+//! position, comparing those sorted code lists lexicographically compares the rows `k + 1`. (Two
+//! flips whose rows differ earlier must not be compared this way: the tendon with the largest
+//! code need not come from the flip with the largest row 1.) Here
+//!
+//! * a survivor keeps its tendons' prefix codes in input order (`u8`, below 3⁵); a child's codes
+//!   are `3·code + digit`, and only the comparison sorts them: lanes `code·8 + (7 − j)` for
+//!   tendon `j` (so equal codes keep input order) go through an optimal sorting network and are
+//!   packed into one `u128` with the index bits masked off, so comparing two rows is one integer
+//!   comparison;
+//! * joint 1 is decided by counting: row 1 is `2^p 1^q 0^z` with `p`, `q` the numbers of `+1`
+//!   and `−1` in column 1 after the flip, so the majority sign is made positive (both signs
+//!   survive a tie);
+//! * a joint column of zeros is never flipped (both signs give the same matrix);
+//! * the sorted lanes of the winner at the last joint carry the tendon permutation.
+//!
+//! Ties: among flips giving the same canonical matrix the first found is kept (joint 1 unflipped
+//! before flipped, and so on); equal tendons stay in input order.
+
+/// Largest m of the fast path (tendon indices take 3 bits of a lane).
+pub(super) const SMALL_M: usize = 8;
+/// Largest n of the fast path (2 bits per joint: keys below 2¹⁰, lanes below 2¹³).
+pub(super) const SMALL_N: usize = 5;
+
+/// Low bits of a lane holding `7 − j` for tendon `j`.
+const INDEX_BITS: u32 = 3;
+/// Per 16-bit lane of a packed sorted list: the code bits (index bits cleared).
+const CODE_MASK: u128 = 0xfff8_fff8_fff8_fff8_fff8_fff8_fff8_fff8;
+/// Most survivors of one level: one per flip prefix.
+const MAX_SURVIVORS: usize = 1 << SMALL_N;
+
+/// The optimal 19-comparator sorting network on 8 elements (Knuth, TAOCP 5.3.4).
+const NETWORK_8: [(usize, usize); 19] = [
+    (0, 2),
+    (1, 3),
+    (4, 6),
+    (5, 7),
+    (0, 4),
+    (1, 5),
+    (2, 6),
+    (3, 7),
+    (0, 1),
+    (2, 3),
+    (4, 5),
+    (6, 7),
+    (2, 4),
+    (3, 5),
+    (1, 4),
+    (3, 6),
+    (1, 2),
+    (3, 4),
+    (5, 6),
+];
+/// The optimal 5-comparator sorting network on 4 elements.
+const NETWORK_4: [(usize, usize); 5] = [(0, 2), (1, 3), (0, 1), (2, 3), (1, 2)];
+
+/// Sorts `v` descending with the comparator `network`.
+#[inline(always)]
+fn sort_descending<const L: usize>(v: &mut [u16; L], network: &[(usize, usize)]) {
+    for &(a, b) in network {
+        let (x, y) = (v[a], v[b]);
+        v[a] = x.max(y);
+        v[b] = x.min(y);
+    }
+}
+
+/// Surviving flip prefixes of one level: per survivor its flip mask (bit `i` = joint `i`) and its
+/// tendons' prefix codes in input order.
+struct Survivors {
+    flips: [u32; MAX_SURVIVORS],
+    codes: [[u8; SMALL_M]; MAX_SURVIVORS],
+    len: usize,
+}
+
+impl Survivors {
+    fn new() -> Self {
+        Survivors {
+            flips: [0; MAX_SURVIVORS],
+            codes: [[0; SMALL_M]; MAX_SURVIVORS],
+            len: 0,
+        }
+    }
+
+    fn push(&mut self, flips: u32, codes: [u8; SMALL_M]) {
+        self.flips[self.len] = flips;
+        self.codes[self.len] = codes;
+        self.len += 1;
+    }
+}
+
+/// Digit of eq 30 as in [`digit`](super::digit): `+1` → 2, `0` → 0, anything else → 1.
+#[inline(always)]
+fn digit_of(e: i8) -> u8 {
+    match e {
+        0 => 0,
+        1 => 2,
+        _ => 1,
+    }
+}
+
+/// Canonicalizes the m×n matrix with row-major `entries` (m ≤ 8, n ≤ 5); writes the tendon order
+/// into `order` and returns the flip mask (bit `i` = joint `i` negated).
+pub(super) fn run(m: usize, n: usize, entries: &[i8], order: &mut Vec<u16>) -> u64 {
+    debug_assert!(m <= SMALL_M && n <= SMALL_N && entries.len() == m * n);
+    let sorted = if m <= 4 {
+        let (flips, s4) = search::<4>(m, n, entries, &NETWORK_4);
+        let mut sorted = [0u16; SMALL_M];
+        sorted[..4].copy_from_slice(&s4);
+        (flips, sorted)
+    } else {
+        search::<SMALL_M>(m, n, entries, &NETWORK_8)
+    };
+    let (flips, sorted) = sorted;
+    order.clear();
+    order.extend(
+        sorted[..m]
+            .iter()
+            .map(|&v| (SMALL_M - 1) as u16 - (v & ((1 << INDEX_BITS) - 1))),
+    );
+    u64::from(flips)
+}
+
+/// The search with `L ≥ m` sorting lanes: the winning flip mask and its sorted lanes.
+#[inline(always)]
+fn search<const L: usize>(
+    m: usize,
+    n: usize,
+    entries: &[i8],
+    network: &[(usize, usize)],
+) -> (u32, [u16; L]) {
+    // Lane j: index bits `7 − j`; padding lanes stay 0 and sort last.
+    let mut index = [0u16; L];
+    for (j, x) in index.iter_mut().enumerate().take(m) {
+        *x = (SMALL_M - 1 - j) as u16;
+    }
+    let sort = |codes: &[u8; SMALL_M]| {
+        let mut v = [0u16; L];
+        for j in 0..L {
+            v[j] = u16::from(codes[j]) << INDEX_BITS | index[j];
+        }
+        sort_descending(&mut v, network);
+        let packed = v.iter().fold(0u128, |acc, &x| acc << 16 | u128::from(x)) & CODE_MASK;
+        (packed, v)
+    };
+    // Joint 1 by majority.
+    let mut cur = Survivors::new();
+    let (mut plus, mut minus) = (0, 0);
+    let mut first = [0u8; SMALL_M];
+    for j in 0..m {
+        let d = digit_of(entries[j * n]);
+        first[j] = d;
+        plus += usize::from(d == 2);
+        minus += usize::from(d == 1);
+    }
+    let flipped_first = first.map(|d| [0, 2, 1][usize::from(d)]);
+    if plus >= minus {
+        cur.push(0, first);
+    }
+    if minus >= plus && minus > 0 {
+        cur.push(1, flipped_first);
+    }
+    let mut next = Survivors::new();
+    let mut winner = None;
+    for k in 1..n {
+        let mut digits = [[0u8; SMALL_M]; 2];
+        let mut zero_column = true;
+        for j in 0..m {
+            let d = digit_of(entries[j * n + k]);
+            zero_column &= d == 0;
+            digits[0][j] = d;
+            digits[1][j] = [0, 2, 1][usize::from(d)];
+        }
+        next.len = 0;
+        let mut best = 0u128;
+        for c in 0..cur.len {
+            let parent = cur.codes[c];
+            for (f, digits) in digits.iter().enumerate().take(2 - usize::from(zero_column)) {
+                let mut child = [0u8; SMALL_M];
+                for j in 0..SMALL_M {
+                    child[j] = parent[j] * 3 + digits[j];
+                }
+                let (packed, sorted) = sort(&child);
+                if next.len > 0 && packed < best {
+                    continue;
+                }
+                if next.len == 0 || packed > best {
+                    best = packed;
+                    next.len = 0;
+                    winner = Some(sorted);
+                }
+                next.push(cur.flips[c] | (f as u32) << k, child);
+            }
+        }
+        std::mem::swap(&mut cur, &mut next);
+    }
+    let sorted = match winner {
+        Some(sorted) if n > 1 => sorted,
+        _ => sort(&cur.codes[0]).1,
+    };
+    (cur.flips[0], sorted)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 0-1 principle: a comparator network sorts every input when it sorts every 0/1 input.
+    fn sorts_all_binary<const L: usize>(network: &[(usize, usize)]) {
+        for bits in 0u32..1 << L {
+            let mut v = [0u16; L];
+            for (p, x) in v.iter_mut().enumerate() {
+                *x = (bits >> p & 1) as u16;
+            }
+            sort_descending(&mut v, network);
+            assert!(v.windows(2).all(|w| w[0] >= w[1]), "{bits:b}: {v:?}");
+        }
+    }
+
+    #[test]
+    fn sorting_networks_sort() {
+        sorts_all_binary::<8>(&NETWORK_8);
+        sorts_all_binary::<4>(&NETWORK_4);
+    }
+}
