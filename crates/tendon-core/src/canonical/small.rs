@@ -36,46 +36,53 @@ const CODE_MASK: u128 = 0xfff8_fff8_fff8_fff8_fff8_fff8_fff8_fff8;
 /// Most survivors of one level: one per flip prefix.
 const MAX_SURVIVORS: usize = 1 << SMALL_N;
 
-/// The optimal 19-comparator sorting network on 8 elements (Knuth, TAOCP 5.3.4).
-const NETWORK_8: [(usize, usize); 19] = [
-    (0, 2),
-    (1, 3),
-    (4, 6),
-    (5, 7),
-    (0, 4),
-    (1, 5),
-    (2, 6),
-    (3, 7),
-    (0, 1),
-    (2, 3),
-    (4, 5),
-    (6, 7),
-    (2, 4),
-    (3, 5),
-    (1, 4),
-    (3, 6),
-    (1, 2),
-    (3, 4),
-    (5, 6),
-];
-/// The optimal 5-comparator sorting network on 4 elements.
-const NETWORK_4: [(usize, usize); 5] = [(0, 2), (1, 3), (0, 1), (2, 3), (1, 2)];
+/// Sorting networks on `L` lanes, descending: the optimal 5-comparator one for 4 lanes and the
+/// optimal 19-comparator one for 8 (Knuth, TAOCP 5.3.4), written out so that the lanes stay in
+/// registers.
+trait Network<const L: usize> {
+    fn sort(v: &mut [u16; L]);
+}
 
-/// Sorts `v` descending with the comparator `network`.
-#[inline(always)]
-fn sort_descending<const L: usize>(v: &mut [u16; L], network: &[(usize, usize)]) {
-    for &(a, b) in network {
-        let (x, y) = (v[a], v[b]);
-        v[a] = x.max(y);
-        v[b] = x.min(y);
+/// Marker for the sorting networks.
+struct Networks;
+
+/// Compare-exchange of lanes `a < b` of `v`, larger first.
+macro_rules! exchange {
+    ($v:ident; $(($a:literal, $b:literal)),* $(,)?) => {
+        $(
+            let (x, y) = ($v[$a], $v[$b]);
+            $v[$a] = x.max(y);
+            $v[$b] = x.min(y);
+        )*
+    };
+}
+
+impl Network<4> for Networks {
+    #[inline(always)]
+    fn sort(v: &mut [u16; 4]) {
+        exchange!(v; (0, 2), (1, 3), (0, 1), (2, 3), (1, 2));
+    }
+}
+
+impl Network<8> for Networks {
+    #[inline(always)]
+    fn sort(v: &mut [u16; 8]) {
+        exchange!(v;
+            (0, 2), (1, 3), (4, 6), (5, 7),
+            (0, 4), (1, 5), (2, 6), (3, 7),
+            (0, 1), (2, 3), (4, 5), (6, 7),
+            (2, 4), (3, 5),
+            (1, 4), (3, 6),
+            (1, 2), (3, 4), (5, 6),
+        );
     }
 }
 
 /// Surviving flip prefixes of one level: per survivor its flip mask (bit `i` = joint `i`) and its
-/// tendons' prefix codes in input order.
+/// tendons' prefix codes in input order, one byte per tendon (tendon `j` in byte `j`).
 struct Survivors {
     flips: [u32; MAX_SURVIVORS],
-    codes: [[u8; SMALL_M]; MAX_SURVIVORS],
+    codes: [u64; MAX_SURVIVORS],
     len: usize,
 }
 
@@ -83,39 +90,49 @@ impl Survivors {
     fn new() -> Self {
         Survivors {
             flips: [0; MAX_SURVIVORS],
-            codes: [[0; SMALL_M]; MAX_SURVIVORS],
+            codes: [0; MAX_SURVIVORS],
             len: 0,
         }
     }
 
-    fn push(&mut self, flips: u32, codes: [u8; SMALL_M]) {
+    fn push(&mut self, flips: u32, codes: u64) {
         self.flips[self.len] = flips;
         self.codes[self.len] = codes;
         self.len += 1;
     }
 }
 
-/// Digit of eq 30 as in [`digit`](super::digit): `+1` → 2, `0` → 0, anything else → 1.
+/// Digits of eq 30 (`+1` → 2, `0` → 0, `−1` → 1) unflipped and flipped, by `entry & 3`: a
+/// lookup, since branches on random entries mispredict.
+const DIGITS: [[u64; 4]; 2] = [[0, 2, 1, 1], [0, 1, 2, 2]];
+
+/// Per joint column: the digits of its tendons, one byte per tendon (tendon `j` in byte `j`),
+/// unflipped and flipped.
 #[inline(always)]
-fn digit_of(e: i8) -> u8 {
-    match e {
-        0 => 0,
-        1 => 2,
-        _ => 1,
+fn column_digits(m: usize, n: usize, entries: &[i8]) -> [[u64; 2]; SMALL_N] {
+    let mut columns = [[0u64; 2]; SMALL_N];
+    for j in 0..m {
+        for (i, column) in columns.iter_mut().enumerate().take(n) {
+            let e = usize::from(entries[j * n + i] as u8 & 3);
+            column[0] |= DIGITS[0][e] << (8 * j);
+            column[1] |= DIGITS[1][e] << (8 * j);
+        }
     }
+    columns
 }
 
-/// Canonicalizes the m×n matrix with row-major `entries` (m ≤ 8, n ≤ 5); writes the tendon order
+/// Canonicalizes the m×n matrix with row-major `entries` (m ≤ 8, n ≤ 5, entries in {-1, 0, 1}:
+/// others are read by their two low bits); writes the tendon order
 /// into `order` and returns the flip mask (bit `i` = joint `i` negated).
 pub(super) fn run(m: usize, n: usize, entries: &[i8], order: &mut Vec<u16>) -> u64 {
     debug_assert!(m <= SMALL_M && n <= SMALL_N && entries.len() == m * n);
     let sorted = if m <= 4 {
-        let (flips, s4) = search::<4>(m, n, entries, &NETWORK_4);
+        let (flips, s4) = search::<4>(m, n, entries);
         let mut sorted = [0u16; SMALL_M];
         sorted[..4].copy_from_slice(&s4);
         (flips, sorted)
     } else {
-        search::<SMALL_M>(m, n, entries, &NETWORK_8)
+        search::<SMALL_M>(m, n, entries)
     };
     let (flips, sorted) = sorted;
     order.clear();
@@ -129,64 +146,48 @@ pub(super) fn run(m: usize, n: usize, entries: &[i8], order: &mut Vec<u16>) -> u
 
 /// The search with `L ≥ m` sorting lanes: the winning flip mask and its sorted lanes.
 #[inline(always)]
-fn search<const L: usize>(
-    m: usize,
-    n: usize,
-    entries: &[i8],
-    network: &[(usize, usize)],
-) -> (u32, [u16; L]) {
+fn search<const L: usize>(m: usize, n: usize, entries: &[i8]) -> (u32, [u16; L])
+where
+    Networks: Network<L>,
+{
     // Lane j: index bits `7 − j`; padding lanes stay 0 and sort last.
     let mut index = [0u16; L];
     for (j, x) in index.iter_mut().enumerate().take(m) {
         *x = (SMALL_M - 1 - j) as u16;
     }
-    let sort = |codes: &[u8; SMALL_M]| {
+    let sort = |codes: u64| {
         let mut v = [0u16; L];
         for j in 0..L {
-            v[j] = u16::from(codes[j]) << INDEX_BITS | index[j];
+            v[j] = (((codes >> (8 * j)) & 0xff) as u16) << INDEX_BITS | index[j];
         }
-        sort_descending(&mut v, network);
+        Networks::sort(&mut v);
         let packed = v.iter().fold(0u128, |acc, &x| acc << 16 | u128::from(x)) & CODE_MASK;
         (packed, v)
     };
-    // Joint 1 by majority.
+    // Joint 1 by majority: the bytes of the unflipped digits are 2 for +1 and 1 for −1.
+    let columns = column_digits(m, n, entries);
     let mut cur = Survivors::new();
-    let (mut plus, mut minus) = (0, 0);
-    let mut first = [0u8; SMALL_M];
-    for j in 0..m {
-        let d = digit_of(entries[j * n]);
-        first[j] = d;
-        plus += usize::from(d == 2);
-        minus += usize::from(d == 1);
-    }
-    let flipped_first = first.map(|d| [0, 2, 1][usize::from(d)]);
+    let [kept, flipped] = columns[0];
+    let plus = (kept & 0x0202_0202_0202_0202).count_ones();
+    let minus = (kept & 0x0101_0101_0101_0101).count_ones();
     if plus >= minus {
-        cur.push(0, first);
+        cur.push(0, kept);
     }
-    if minus >= plus && minus > 0 {
-        cur.push(1, flipped_first);
+    if minus >= plus && kept != 0 {
+        cur.push(1, flipped);
     }
     let mut next = Survivors::new();
     let mut winner = None;
     for k in 1..n {
-        let mut digits = [[0u8; SMALL_M]; 2];
-        let mut zero_column = true;
-        for j in 0..m {
-            let d = digit_of(entries[j * n + k]);
-            zero_column &= d == 0;
-            digits[0][j] = d;
-            digits[1][j] = [0, 2, 1][usize::from(d)];
-        }
+        let digits = columns[k];
+        let zero = digits[0] == 0;
         next.len = 0;
         let mut best = 0u128;
         for c in 0..cur.len {
-            let parent = cur.codes[c];
-            for (f, digits) in digits.iter().enumerate().take(2 - usize::from(zero_column)) {
-                let mut child = [0u8; SMALL_M];
-                for j in 0..SMALL_M {
-                    child[j] = parent[j] * 3 + digits[j];
-                }
-                let (packed, sorted) = sort(&child);
+            for (f, &digits) in digits.iter().enumerate().take(2 - usize::from(zero)) {
+                // No byte overflows: codes stay below 3⁵.
+                let child = cur.codes[c] * 3 + digits;
+                let (packed, sorted) = sort(child);
                 if next.len > 0 && packed < best {
                     continue;
                 }
@@ -202,7 +203,7 @@ fn search<const L: usize>(
     }
     let sorted = match winner {
         Some(sorted) if n > 1 => sorted,
-        _ => sort(&cur.codes[0]).1,
+        _ => sort(cur.codes[0]).1,
     };
     (cur.flips[0], sorted)
 }
@@ -212,20 +213,23 @@ mod tests {
     use super::*;
 
     /// 0-1 principle: a comparator network sorts every input when it sorts every 0/1 input.
-    fn sorts_all_binary<const L: usize>(network: &[(usize, usize)]) {
+    fn sorts_all_binary<const L: usize>()
+    where
+        Networks: Network<L>,
+    {
         for bits in 0u32..1 << L {
             let mut v = [0u16; L];
             for (p, x) in v.iter_mut().enumerate() {
                 *x = (bits >> p & 1) as u16;
             }
-            sort_descending(&mut v, network);
+            Networks::sort(&mut v);
             assert!(v.windows(2).all(|w| w[0] >= w[1]), "{bits:b}: {v:?}");
         }
     }
 
     #[test]
     fn sorting_networks_sort() {
-        sorts_all_binary::<8>(&NETWORK_8);
-        sorts_all_binary::<4>(&NETWORK_4);
+        sorts_all_binary::<8>();
+        sorts_all_binary::<4>();
     }
 }
