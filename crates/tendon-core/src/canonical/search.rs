@@ -77,6 +77,7 @@ pub struct Canonicalizer {
     best: Vec<u64>,
     tmp_keys: Vec<u64>,
     tmp_order: Vec<u16>,
+    small: small::Scratch,
     /// Result of the last call: tendon order and flip mask.
     order: Vec<u16>,
     flip_mask: u64,
@@ -95,7 +96,7 @@ impl Canonicalizer {
     pub fn canonicalize(&mut self, m: usize, n: usize, entries: &[i8]) -> Result<()> {
         self.check(m, n, entries)?;
         if m <= SMALL_M && n <= SMALL_N {
-            self.flip_mask = small::run(m, n, entries, &mut self.order);
+            self.flip_mask = small::run(&mut self.small, m, n, entries, &mut self.order);
         } else {
             self.general(entries);
         }
@@ -221,15 +222,18 @@ impl Canonicalizer {
     /// Writes the canonical matrix of the last result (row-major) into `out` (length m·n).
     pub fn write_canonical(&self, entries: &[i8], out: &mut [i8]) {
         let (m, n) = (self.m, self.n);
-        let flips = self.flips();
-        for (p, &j) in self.permutation().iter().enumerate() {
+        debug_assert_eq!(out.len(), m * n);
+        // Per joint 0 or -1; `(e ^ s) - s` negates `e` exactly when `s = -1`, without branches.
+        let mut signs = [0i8; MAX_JOINTS];
+        for (i, s) in signs.iter_mut().enumerate().take(n) {
+            *s = -((self.flip_mask >> i & 1) as i8);
+        }
+        for (row, &j) in out.chunks_exact_mut(n).zip(self.permutation()) {
             let j = usize::from(j);
-            for i in 0..n {
-                let e = entries[j * n + i];
-                out[p * n + i] = if flips >> i & 1 == 1 { -e } else { e };
+            for ((o, &e), &s) in row.iter_mut().zip(&entries[j * n..(j + 1) * n]).zip(&signs) {
+                *o = (e ^ s).wrapping_sub(s);
             }
         }
-        debug_assert_eq!(out.len(), m * n);
     }
 }
 

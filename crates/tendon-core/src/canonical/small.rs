@@ -80,6 +80,7 @@ impl Network<8> for Networks {
 
 /// Surviving flip prefixes of one level: per survivor its flip mask (bit `i` = joint `i`) and its
 /// tendons' prefix codes in input order, one byte per tendon (tendon `j` in byte `j`).
+#[derive(Debug, Clone)]
 struct Survivors {
     flips: [u32; MAX_SURVIVORS],
     codes: [u64; MAX_SURVIVORS],
@@ -87,14 +88,6 @@ struct Survivors {
 }
 
 impl Survivors {
-    fn new() -> Self {
-        Survivors {
-            flips: [0; MAX_SURVIVORS],
-            codes: [0; MAX_SURVIVORS],
-            len: 0,
-        }
-    }
-
     fn push(&mut self, flips: u32, codes: u64) {
         self.flips[self.len] = flips;
         self.codes[self.len] = codes;
@@ -102,21 +95,45 @@ impl Survivors {
     }
 }
 
-/// Digits of eq 30 (`+1` → 2, `0` → 0, `−1` → 1) unflipped and flipped, by `entry & 3`: a
-/// lookup, since branches on random entries mispredict.
-const DIGITS: [[u64; 4]; 2] = [[0, 2, 1, 1], [0, 1, 2, 2]];
+/// The fast path's survivor lists, kept in the workspace so that a call initializes nothing.
+#[derive(Debug, Clone)]
+pub(super) struct Scratch {
+    levels: [Survivors; 2],
+}
 
-/// Per joint column: the digits of its tendons, one byte per tendon (tendon `j` in byte `j`),
-/// unflipped and flipped.
+impl Default for Scratch {
+    fn default() -> Self {
+        let empty = Survivors {
+            flips: [0; MAX_SURVIVORS],
+            codes: [0; MAX_SURVIVORS],
+            len: 0,
+        };
+        Scratch {
+            levels: [empty.clone(), empty],
+        }
+    }
+}
+
+/// Bytes `0x01`.
+const LOW: u64 = 0x0101_0101_0101_0101;
+
+/// Per joint column: the digits of eq 30 of its tendons (`+1` → 2, `0` → 0, `−1` → 1), one byte
+/// per tendon (tendon `j` in byte `j`), unflipped and flipped. Branch-free: the two low bits of
+/// an entry are `00`, `01`, `11` for 0, +1, −1, i.e. the flipped digit plus its high bit.
 #[inline(always)]
 fn column_digits(m: usize, n: usize, entries: &[i8]) -> [[u64; 2]; SMALL_N] {
     let mut columns = [[0u64; 2]; SMALL_N];
-    for j in 0..m {
-        for (i, column) in columns.iter_mut().enumerate().take(n) {
-            let e = usize::from(entries[j * n + i] as u8 & 3);
-            column[0] |= DIGITS[0][e] << (8 * j);
-            column[1] |= DIGITS[1][e] << (8 * j);
-        }
+    for (i, column) in columns.iter_mut().enumerate().take(n) {
+        let bits = entries
+            .iter()
+            .skip(i)
+            .step_by(n)
+            .take(m)
+            .enumerate()
+            .fold(0u64, |acc, (j, &e)| acc | u64::from(e as u8 & 3) << (8 * j));
+        let flipped = bits - (bits >> 1 & LOW);
+        let kept = (flipped & LOW) << 1 | (flipped >> 1 & LOW);
+        *column = [kept, flipped];
     }
     columns
 }
@@ -124,15 +141,21 @@ fn column_digits(m: usize, n: usize, entries: &[i8]) -> [[u64; 2]; SMALL_N] {
 /// Canonicalizes the m×n matrix with row-major `entries` (m ≤ 8, n ≤ 5, entries in {-1, 0, 1}:
 /// others are read by their two low bits); writes the tendon order
 /// into `order` and returns the flip mask (bit `i` = joint `i` negated).
-pub(super) fn run(m: usize, n: usize, entries: &[i8], order: &mut Vec<u16>) -> u64 {
+pub(super) fn run(
+    scratch: &mut Scratch,
+    m: usize,
+    n: usize,
+    entries: &[i8],
+    order: &mut Vec<u16>,
+) -> u64 {
     debug_assert!(m <= SMALL_M && n <= SMALL_N && entries.len() == m * n);
     let sorted = if m <= 4 {
-        let (flips, s4) = search::<4>(m, n, entries);
+        let (flips, s4) = search::<4>(scratch, m, n, entries);
         let mut sorted = [0u16; SMALL_M];
         sorted[..4].copy_from_slice(&s4);
         (flips, sorted)
     } else {
-        search::<SMALL_M>(m, n, entries)
+        search::<SMALL_M>(scratch, m, n, entries)
     };
     let (flips, sorted) = sorted;
     order.clear();
@@ -146,7 +169,12 @@ pub(super) fn run(m: usize, n: usize, entries: &[i8], order: &mut Vec<u16>) -> u
 
 /// The search with `L ≥ m` sorting lanes: the winning flip mask and its sorted lanes.
 #[inline(always)]
-fn search<const L: usize>(m: usize, n: usize, entries: &[i8]) -> (u32, [u16; L])
+fn search<const L: usize>(
+    scratch: &mut Scratch,
+    m: usize,
+    n: usize,
+    entries: &[i8],
+) -> (u32, [u16; L])
 where
     Networks: Network<L>,
 {
@@ -166,17 +194,18 @@ where
     };
     // Joint 1 by majority: the bytes of the unflipped digits are 2 for +1 and 1 for −1.
     let columns = column_digits(m, n, entries);
-    let mut cur = Survivors::new();
+    let [first, second] = &mut scratch.levels;
+    let (mut cur, mut next) = (first, second);
+    cur.len = 0;
     let [kept, flipped] = columns[0];
-    let plus = (kept & 0x0202_0202_0202_0202).count_ones();
-    let minus = (kept & 0x0101_0101_0101_0101).count_ones();
+    let plus = (kept >> 1 & LOW).count_ones();
+    let minus = (kept & LOW).count_ones();
     if plus >= minus {
         cur.push(0, kept);
     }
     if minus >= plus && kept != 0 {
         cur.push(1, flipped);
     }
-    let mut next = Survivors::new();
     let mut winner = None;
     for k in 1..n {
         let digits = columns[k];
