@@ -122,16 +122,15 @@ const LOW: u64 = 0x0101_0101_0101_0101;
 /// an entry are `00`, `01`, `11` for 0, +1, −1, i.e. the flipped digit plus its high bit.
 #[inline(always)]
 fn column_digits(m: usize, n: usize, entries: &[i8]) -> [[u64; 2]; SMALL_N] {
+    let mut bits = [0u64; SMALL_N];
+    for (j, row) in entries.chunks_exact(n).take(m).enumerate() {
+        for (b, &e) in bits.iter_mut().zip(row) {
+            *b |= u64::from(e as u8 & 3) << (8 * j);
+        }
+    }
     let mut columns = [[0u64; 2]; SMALL_N];
-    for (i, column) in columns.iter_mut().enumerate().take(n) {
-        let bits = entries
-            .iter()
-            .skip(i)
-            .step_by(n)
-            .take(m)
-            .enumerate()
-            .fold(0u64, |acc, (j, &e)| acc | u64::from(e as u8 & 3) << (8 * j));
-        let flipped = bits - (bits >> 1 & LOW);
+    for (column, &b) in columns.iter_mut().zip(&bits).take(n) {
+        let flipped = b - (b >> 1 & LOW);
         let kept = (flipped & LOW) << 1 | (flipped >> 1 & LOW);
         *column = [kept, flipped];
     }
@@ -207,8 +206,7 @@ where
         cur.push(1, flipped);
     }
     let mut winner = None;
-    for k in 1..n {
-        let digits = columns[k];
+    for (k, &digits) in columns.iter().enumerate().take(n).skip(1) {
         let zero = digits[0] == 0;
         next.len = 0;
         let mut best = 0u128;
