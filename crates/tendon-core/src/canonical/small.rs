@@ -36,8 +36,8 @@ const CODE_MASK: u128 = 0xfff8_fff8_fff8_fff8_fff8_fff8_fff8_fff8;
 /// Most survivors of one level: one per flip prefix.
 const MAX_SURVIVORS: usize = 1 << SMALL_N;
 
-/// Sorting networks on `L` lanes, descending: the optimal 5-comparator one for 4 lanes and the
-/// optimal 19-comparator one for 8 (Knuth, TAOCP 5.3.4), written out so that the lanes stay in
+/// Sorting networks on `L` lanes, descending: the optimal ones with 5, 12 and 19 comparators for
+/// 4, 6 and 8 lanes (Knuth, TAOCP 5.3.4), written out so that the lanes stay in
 /// registers.
 trait Network<const L: usize> {
     fn sort(v: &mut [u16; L]);
@@ -61,6 +61,19 @@ impl Network<4> for Networks {
     #[inline(always)]
     fn sort(v: &mut [u16; 4]) {
         exchange!(v; (0, 2), (1, 3), (0, 1), (2, 3), (1, 2));
+    }
+}
+
+impl Network<6> for Networks {
+    #[inline(always)]
+    fn sort(v: &mut [u16; 6]) {
+        exchange!(v;
+            (0, 5), (1, 3), (2, 4),
+            (1, 2), (3, 4),
+            (0, 3), (2, 5),
+            (0, 1), (2, 3), (4, 5),
+            (1, 2), (3, 4),
+        );
     }
 }
 
@@ -148,15 +161,16 @@ pub(super) fn run(
     order: &mut Vec<u16>,
 ) -> u64 {
     debug_assert!(m <= SMALL_M && n <= SMALL_N && entries.len() == m * n);
-    let sorted = if m <= 4 {
-        let (flips, s4) = search::<4>(scratch, m, n, entries);
-        let mut sorted = [0u16; SMALL_M];
-        sorted[..4].copy_from_slice(&s4);
-        (flips, sorted)
-    } else {
-        search::<SMALL_M>(scratch, m, n, entries)
-    };
-    let (flips, sorted) = sorted;
+    match m {
+        0..=4 => finish(search::<4>(scratch, m, n, entries), m, order),
+        5..=6 => finish(search::<6>(scratch, m, n, entries), m, order),
+        _ => finish(search::<8>(scratch, m, n, entries), m, order),
+    }
+}
+
+/// Writes the tendon order carried by the first `m` sorted lanes into `order`; returns `flips`
+/// widened.
+fn finish<const L: usize>((flips, sorted): (u32, [u16; L]), m: usize, order: &mut Vec<u16>) -> u64 {
     order.clear();
     order.extend(
         sorted[..m]
@@ -257,6 +271,7 @@ mod tests {
     #[test]
     fn sorting_networks_sort() {
         sorts_all_binary::<8>();
+        sorts_all_binary::<6>();
         sorts_all_binary::<4>();
     }
 }
