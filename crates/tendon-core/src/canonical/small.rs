@@ -7,11 +7,14 @@
 //! significant). Row `k + 1` of a child (sign `σ` of joint `k + 1`) is read off the descending
 //! sort of its children's codes `3·prefix + digit`; since the prefixes agree position by
 //! position, comparing those sorted code lists lexicographically compares the rows `k + 1`. (Two
-//! flips whose rows differ earlier must not be compared this way: the tendon with the largest
-//! code need not come from the flip with the largest row 1.) Here
+//! flips whose rows differ earlier must not be compared this way: the flip giving the largest
+//! tendon code need not give the largest row 1, e.g. `[[1,-1],[-1,0],[-1,0]]`.) Here
 //!
-//! * a survivor keeps its tendons' prefix codes in input order (`u8`, below 3⁵); a child's codes
-//!   are `3·code + digit`, and only the comparison sorts them: lanes `code·8 + (7 − j)` for
+//! * the digits of every joint column are computed once, branch-free, one byte per tendon of a
+//!   `u64`, unflipped and flipped;
+//! * a survivor keeps its tendons' prefix codes in input order, one byte per tendon of a `u64`
+//!   (codes stay below 3⁵, so `3·codes + digits` computes all children's codes at once without
+//!   carries); only the comparison sorts them: lanes `code·8 + (7 − j)` for
 //!   tendon `j` (so equal codes keep input order) go through an optimal sorting network and are
 //!   packed into one `u128` with the index bits masked off, so comparing two rows is one integer
 //!   comparison;
@@ -21,12 +24,12 @@
 //! * a joint column of zeros is never flipped (both signs give the same matrix);
 //! * the sorted lanes of the winner at the last joint carry the tendon permutation.
 //!
-//! Ties: among flips giving the same canonical matrix the first found is kept (joint 1 unflipped
-//! before flipped, and so on); equal tendons stay in input order.
+//! Ties: among flips giving the same canonical matrix the first found is kept (ordered by joint 1's
+//! sign, unflipped first, then joint 2's, and so on); equal tendons stay in input order.
 
 /// Largest m of the fast path (tendon indices take 3 bits of a lane).
 pub(super) const SMALL_M: usize = 8;
-/// Largest n of the fast path (2 bits per joint: keys below 2¹⁰, lanes below 2¹³).
+/// Largest n of the fast path (codes below 3⁵ fit a byte).
 pub(super) const SMALL_N: usize = 5;
 
 /// Low bits of a lane holding `7 − j` for tendon `j`.
@@ -37,8 +40,7 @@ const CODE_MASK: u128 = 0xfff8_fff8_fff8_fff8_fff8_fff8_fff8_fff8;
 const MAX_SURVIVORS: usize = 1 << SMALL_N;
 
 /// Sorting networks on `L` lanes, descending: the optimal ones with 5, 12 and 19 comparators for
-/// 4, 6 and 8 lanes (Knuth, TAOCP 5.3.4), written out so that the lanes stay in
-/// registers.
+/// 4, 6 and 8 lanes (Knuth, TAOCP 5.3.4), written out so that the lanes stay in registers.
 trait Network<const L: usize> {
     fn sort(v: &mut [u16; L]);
 }
@@ -150,9 +152,9 @@ fn column_digits(m: usize, n: usize, entries: &[i8]) -> [[u64; 2]; SMALL_N] {
     columns
 }
 
-/// Canonicalizes the m×n matrix with row-major `entries` (m ≤ 8, n ≤ 5, entries in {-1, 0, 1}:
-/// others are read by their two low bits); writes the tendon order
-/// into `order` and returns the flip mask (bit `i` = joint `i` negated).
+/// Canonicalizes the m×n matrix with row-major `entries` (m ≤ 8, n ≤ 5, entries in {-1, 0, 1};
+/// others are read by their two low bits); writes the tendon order into `order` and returns the
+/// flip mask (bit `i` = joint `i` negated).
 pub(super) fn run(
     scratch: &mut Scratch,
     m: usize,
