@@ -18,9 +18,10 @@
 //!   tendon `j` (so equal codes keep input order) go through an optimal sorting network and are
 //!   packed into one `u128` with the index bits masked off, so comparing two rows is one integer
 //!   comparison;
-//! * joint 1 is decided by counting: row 1 is `2^p 1^q 0^z` with `p`, `q` the numbers of `+1`
-//!   and `−1` in column 1 after the flip, so the majority sign is made positive (both signs
-//!   survive a tie);
+//! * the first two joints are compared without sorting, by counting (`counted_row`): their
+//!   prefixes take at most 3 values, and the tendons of one value are found with a few word
+//!   operations (joint 1 simply gets its majority sign made positive). From joint 3 on sorting is
+//!   cheaper (measured: counting over 9 prefix values lost at n = 3, won 7 % at n = 4, m = 8);
 //! * a joint column of zeros is never flipped (both signs give the same matrix);
 //! * the sorted lanes of the winner at the last joint carry the tendon permutation.
 //!
@@ -152,6 +153,44 @@ fn column_digits(m: usize, n: usize, entries: &[i8]) -> [[u64; 2]; SMALL_N] {
     columns
 }
 
+/// Levels (joints `0..COUNTED_LEVELS`, 0-based) whose rows are compared by [`counted_row`]
+/// instead of sorting: at most 3 prefix values.
+const COUNTED_LEVELS: usize = 2;
+
+/// Per byte `0x01` where `x` has a zero byte, else `0x00` (exact: no borrow between bytes).
+#[inline(always)]
+fn zero_bytes(x: u64) -> u64 {
+    const SEVEN: u64 = 0x7f7f_7f7f_7f7f_7f7f;
+    !(((x & SEVEN) + SEVEN) | x | SEVEN) >> 7
+}
+
+/// Row `k + 1` of `C` of the unflipped child, as a comparable key, from the survivor's prefix
+/// `codes` (one byte per tendon, below `prefixes = 3ᵏ`) and the joint's unflipped `digits`.
+///
+/// The row lists, block by block of equal prefix in descending order, `2^a 1^b 0^z` with `a`,
+/// `b` the block's numbers of digits 2 and 1; survivors share the block sizes, so rows compare
+/// as the sequences `(a, b)` by block, here one byte `a·16 + b` per prefix value, the largest
+/// prefix most significant (absent prefixes give zero bytes for every survivor). The flipped
+/// child swaps `a` and `b`: [`swap_nibbles`].
+#[inline(always)]
+fn counted_row(codes: u64, digits: u64, prefixes: usize) -> u128 {
+    let (plus, minus) = (digits >> 1 & LOW, digits & LOW);
+    (0..prefixes as u64).rev().fold(0u128, |key, v| {
+        let block = zero_bytes(codes ^ (v * LOW));
+        // Bytes are 0 or 1, so the top byte of the product is their sum.
+        let a = (block & plus).wrapping_mul(LOW) >> 56;
+        let b = (block & minus).wrapping_mul(LOW) >> 56;
+        key << 8 | u128::from(a << 4 | b)
+    })
+}
+
+/// Swaps the two nibbles of every byte: the counted row of the other sign.
+#[inline(always)]
+fn swap_nibbles(key: u128) -> u128 {
+    const LOW_NIBBLES: u128 = 0x0f0f_0f0f_0f0f_0f0f_0f0f_0f0f_0f0f_0f0f;
+    (key >> 4 & LOW_NIBBLES) | (key & LOW_NIBBLES) << 4
+}
+
 /// Canonicalizes the m×n matrix with row-major `entries` (m ≤ 8, n ≤ 5, entries in {-1, 0, 1};
 /// others are read by their two low bits); writes the tendon order into `order` and returns the
 /// flip mask (bit `i` = joint `i` negated).
@@ -207,47 +246,47 @@ where
         let packed = v.iter().fold(0u128, |acc, &x| acc << 16 | u128::from(x)) & CODE_MASK;
         (packed, v)
     };
-    // Joint 1 by majority: the bytes of the unflipped digits are 2 for +1 and 1 for −1.
     let columns = column_digits(m, n, entries);
     let [first, second] = &mut scratch.levels;
     let (mut cur, mut next) = (first, second);
     cur.len = 0;
-    let [kept, flipped] = columns[0];
-    let plus = (kept >> 1 & LOW).count_ones();
-    let minus = (kept & LOW).count_ones();
-    if plus >= minus {
-        cur.push(0, kept);
-    }
-    if minus >= plus && kept != 0 {
-        cur.push(1, flipped);
-    }
+    cur.push(0, 0);
+    // The winner's sorted lanes, when its level was compared by sorting.
     let mut winner = None;
-    for (k, &digits) in columns.iter().enumerate().take(n).skip(1) {
+    for (k, &digits) in columns.iter().enumerate().take(n) {
         let zero = digits[0] == 0;
+        let signs = 2 - usize::from(zero);
         next.len = 0;
         let mut best = 0u128;
         for c in 0..cur.len {
-            for (f, &digits) in digits.iter().enumerate().take(2 - usize::from(zero)) {
+            let counted = (k < COUNTED_LEVELS).then(|| {
+                let key = counted_row(cur.codes[c], digits[0], 3usize.pow(k as u32));
+                [key, swap_nibbles(key)]
+            });
+            for (f, &digits) in digits.iter().enumerate().take(signs) {
                 // No byte overflows: codes stay below 3⁵.
                 let child = cur.codes[c] * 3 + digits;
-                let (packed, sorted) = sort(child);
-                if next.len > 0 && packed < best {
+                let (key, sorted) = match counted {
+                    Some(keys) => (keys[f], None),
+                    None => {
+                        let (key, sorted) = sort(child);
+                        (key, Some(sorted))
+                    }
+                };
+                if next.len > 0 && key < best {
                     continue;
                 }
-                if next.len == 0 || packed > best {
-                    best = packed;
+                if next.len == 0 || key > best {
+                    best = key;
                     next.len = 0;
-                    winner = Some(sorted);
+                    winner = sorted;
                 }
                 next.push(cur.flips[c] | (f as u32) << k, child);
             }
         }
         std::mem::swap(&mut cur, &mut next);
     }
-    let sorted = match winner {
-        Some(sorted) if n > 1 => sorted,
-        _ => sort(cur.codes[0]).1,
-    };
+    let sorted = winner.unwrap_or_else(|| sort(cur.codes[0]).1);
     (cur.flips[0], sorted)
 }
 
@@ -268,6 +307,12 @@ mod tests {
             Networks::sort(&mut v);
             assert!(v.windows(2).all(|w| w[0] >= w[1]), "{bits:b}: {v:?}");
         }
+    }
+
+    #[test]
+    fn zero_bytes_is_exact() {
+        let x = u64::from_le_bytes([0, 1, 0x80, 0, 0xff, 0x7f, 0, 2]);
+        assert_eq!(zero_bytes(x), u64::from_le_bytes([1, 0, 0, 1, 0, 0, 1, 0]));
     }
 
     #[test]
