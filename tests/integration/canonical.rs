@@ -109,6 +109,11 @@ proptest! {
         prop_assert_eq!(&c.canonical, &best);
         prop_assert_eq!(c.element().apply(&a).unwrap(), c.canonical.clone());
         prop_assert_eq!(canonical::canonical(&c.canonical).unwrap().canonical, c.canonical);
+        let mut work = Canonicalizer::new();
+        work.canonicalize_general(a.m(), a.n(), a.entries()).unwrap();
+        let (general, element) = result_of(&work, &a);
+        prop_assert_eq!(&general[..], best.entries());
+        prop_assert_eq!(element.apply(&a).unwrap(), best);
     }
 
     #[test]
@@ -186,5 +191,28 @@ proptest! {
         prop_assert_eq!(&fast, &general);
         prop_assert_eq!(fast_element.apply(&a).unwrap().entries().to_vec(), fast);
         prop_assert_eq!(general_element.apply(&a).unwrap().entries().to_vec(), general);
+    }
+}
+
+/// Exhaustively: every matrix with at most 8 entries and at most 5 joints (fast path) has the same
+/// canonical matrix on both paths.
+#[test]
+fn fast_path_equals_general_path_on_every_small_matrix() {
+    let mut work = Canonicalizer::new();
+    for (m, n) in (1..=8).flat_map(|m| (1..=5).map(move |n| (m, n))) {
+        if m * n > 8 {
+            continue;
+        }
+        for code in 0..3usize.pow((m * n) as u32) {
+            let entries: Vec<i8> = (0..m * n)
+                .map(|k| (code / 3usize.pow(k as u32) % 3) as i8 - 1)
+                .collect();
+            let a = NormalizedMatrix::new(m, n, entries).unwrap();
+            work.canonicalize(m, n, a.entries()).unwrap();
+            let (fast, element) = result_of(&work, &a);
+            work.canonicalize_general(m, n, a.entries()).unwrap();
+            assert_eq!(fast, result_of(&work, &a).0, "{m}x{n} {:?}", a.entries());
+            assert_eq!(element.apply(&a).unwrap().entries(), &fast[..]);
+        }
     }
 }
