@@ -77,6 +77,18 @@ fn ludvig_example_3_eq_32() {
     assert_eq!(c.element().apply(&a).unwrap(), c.canonical);
 }
 
+/// The flip giving the largest tendon code (`(1, 1)` from row 0) does not give the largest row
+/// 1 of `C`: the canonical form compares rows of `C`, not the sorted tendon list.
+#[test]
+fn largest_row_not_largest_tendon() {
+    let a = mat(&[&[1, -1], &[-1, 0], &[-1, 0]]);
+    let c = canonical::canonical(&a).unwrap();
+    assert_eq!(c.codes, ["221", "002"]);
+    assert_eq!(c.canonical, mat(&[&[1, 0], &[1, 0], &[-1, 1]]));
+    assert_eq!(c.permutation, [1, 2, 0]);
+    assert_eq!(c.flips, [-1, -1]);
+}
+
 #[test]
 fn zero_and_equal_rows_are_accepted() {
     let a = mat(&[&[0, 0], &[1, -1], &[1, -1], &[0, 0]]);
