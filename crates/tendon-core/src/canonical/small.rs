@@ -244,7 +244,11 @@ where
             v[j] = (((codes >> (8 * j)) & 0xff) as u16) << INDEX_BITS | index[j];
         }
         Networks::sort(&mut v);
-        let packed = v.iter().fold(0u128, |acc, &x| acc << 16 | u128::from(x)) & CODE_MASK;
+        // Two u64 halves (lanes 0..4 high): cheaper than 128-bit shifts.
+        let half = |lanes: &[u16]| lanes.iter().fold(0u64, |acc, &x| acc << 16 | u64::from(x));
+        let split = L.min(4);
+        let packed =
+            (u128::from(half(&v[..split])) << 64 | u128::from(half(&v[split..]))) & CODE_MASK;
         (packed, v)
     };
     let columns = column_digits(m, n, entries);
