@@ -2,7 +2,7 @@
 
 use proptest::prelude::*;
 use tendon_core::NormalizedMatrix;
-use tendon_core::canonical::{self, GroupElement, codes};
+use tendon_core::canonical::{self, Canonicalizer, GroupElement, codes};
 
 fn mat(rows: &[&[i8]]) -> NormalizedMatrix {
     NormalizedMatrix::from_rows(&rows.iter().map(|r| r.to_vec()).collect::<Vec<_>>()).unwrap()
@@ -77,6 +77,18 @@ fn ludvig_example_3_eq_32() {
     assert_eq!(c.element().apply(&a).unwrap(), c.canonical);
 }
 
+/// The flip giving the largest tendon code (`(1, 1)` from row 0) does not give the largest row
+/// 1 of `C`: the canonical form compares rows of `C`, not the sorted tendon list.
+#[test]
+fn largest_row_not_largest_tendon() {
+    let a = mat(&[&[1, -1], &[-1, 0], &[-1, 0]]);
+    let c = canonical::canonical(&a).unwrap();
+    assert_eq!(c.codes, ["221", "002"]);
+    assert_eq!(c.canonical, mat(&[&[1, 0], &[1, 0], &[-1, 1]]));
+    assert_eq!(c.permutation, [1, 2, 0]);
+    assert_eq!(c.flips, [-1, -1]);
+}
+
 #[test]
 fn zero_and_equal_rows_are_accepted() {
     let a = mat(&[&[0, 0], &[1, -1], &[1, -1], &[0, 0]]);
@@ -109,6 +121,11 @@ proptest! {
         prop_assert_eq!(&c.canonical, &best);
         prop_assert_eq!(c.element().apply(&a).unwrap(), c.canonical.clone());
         prop_assert_eq!(canonical::canonical(&c.canonical).unwrap().canonical, c.canonical);
+        let mut work = Canonicalizer::new();
+        work.canonicalize_general(a.m(), a.n(), a.entries()).unwrap();
+        let (general, element) = result_of(&work, &a);
+        prop_assert_eq!(&general[..], best.entries());
+        prop_assert_eq!(element.apply(&a).unwrap(), best);
     }
 
     #[test]
@@ -149,5 +166,65 @@ proptest! {
         prop_assert_eq!(fa, is_feasible_exact(&b).unwrap());
         prop_assert_eq!(fa, is_feasible_exact(&c).unwrap());
         prop_assert_eq!(fa, is_feasible_general(&c).unwrap());
+    }
+}
+
+/// The canonical matrix and group element of the last call of `work` on `a`.
+fn result_of(work: &Canonicalizer, a: &NormalizedMatrix) -> (Vec<i8>, GroupElement) {
+    let mut out = vec![0; a.m() * a.n()];
+    work.write_canonical(a.entries(), &mut out);
+    let element = GroupElement {
+        permutation: work.permutation().iter().map(|&j| usize::from(j)).collect(),
+        flips: (0..a.n())
+            .map(|i| if work.flips() >> i & 1 == 1 { -1 } else { 1 })
+            .collect(),
+    };
+    (out, element)
+}
+
+fn fast_path_matrix() -> impl Strategy<Value = NormalizedMatrix> {
+    (1usize..=8, 1usize..=5).prop_flat_map(|(m, n)| {
+        proptest::collection::vec(-1i8..=1, m * n)
+            .prop_map(move |e| NormalizedMatrix::new(m, n, e).unwrap())
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(3000))]
+    /// The fast path (m ≤ 8, n ≤ 5) and the general path give the same canonical matrix, and
+    /// each its own group element maps the input to it.
+    #[test]
+    fn fast_path_equals_general_path(a in fast_path_matrix()) {
+        let mut work = Canonicalizer::new();
+        work.canonicalize(a.m(), a.n(), a.entries()).unwrap();
+        let (fast, fast_element) = result_of(&work, &a);
+        work.canonicalize_general(a.m(), a.n(), a.entries()).unwrap();
+        let (general, general_element) = result_of(&work, &a);
+        prop_assert_eq!(&fast, &general);
+        prop_assert_eq!(fast_element.apply(&a).unwrap().entries().to_vec(), fast);
+        prop_assert_eq!(general_element.apply(&a).unwrap().entries().to_vec(), general);
+    }
+}
+
+/// Exhaustively: every matrix with at most 8 entries and at most 5 joints (fast path) has the same
+/// canonical matrix on both paths.
+#[test]
+fn fast_path_equals_general_path_on_every_small_matrix() {
+    let mut work = Canonicalizer::new();
+    for (m, n) in (1..=8).flat_map(|m| (1..=5).map(move |n| (m, n))) {
+        if m * n > 8 {
+            continue;
+        }
+        for code in 0..3usize.pow((m * n) as u32) {
+            let entries: Vec<i8> = (0..m * n)
+                .map(|k| (code / 3usize.pow(k as u32) % 3) as i8 - 1)
+                .collect();
+            let a = NormalizedMatrix::new(m, n, entries).unwrap();
+            work.canonicalize(m, n, a.entries()).unwrap();
+            let (fast, element) = result_of(&work, &a);
+            work.canonicalize_general(m, n, a.entries()).unwrap();
+            assert_eq!(fast, result_of(&work, &a).0, "{m}x{n} {:?}", a.entries());
+            assert_eq!(element.apply(&a).unwrap().entries(), &fast[..]);
+        }
     }
 }
