@@ -195,21 +195,14 @@ impl Controller {
         }
         self.w.solve_many(&mut self.x, nrhs);
         // f̄_p = K̄ Ḡᵀ X₀ (21) and E = S − K̄ Ḡᵀ X_sel (23).
-        for (row, (g, &k)) in gbar.cols.iter().zip(&self.kbar).enumerate() {
-            self.gx.fill(0.0);
-            for (b, w) in g.body[..g.len].iter().zip(&g.wrench) {
-                for (a, v) in w.iter().enumerate() {
-                    let xr = &self.x[(6 * b + a) * nrhs..(6 * b + a + 1) * nrhs];
-                    for (t, x) in self.gx.iter_mut().zip(xr) {
-                        *t += v * x;
-                    }
-                }
+        let (fp, e, kbar) = (&mut self.fp, &mut self.e, &self.kbar);
+        gbar.tmul_many(&self.x, nrhs, &mut self.gx, |row, p| {
+            let k = kbar[row];
+            fp[row] = k * p[0];
+            for (c, v) in p[1..].iter().enumerate() {
+                e[(row, c)] = -k * v;
             }
-            self.fp[row] = k * self.gx[0];
-            for c in 0..self.selection.len() {
-                self.e[(row, c)] = -k * self.gx[1 + c];
-            }
-        }
+        });
         for (c, &j) in self.selection.iter().enumerate() {
             self.e[(sys.s + j, c)] += 1.0;
         }

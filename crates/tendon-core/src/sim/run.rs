@@ -208,7 +208,7 @@ pub fn simulate_with_progress(
         sys.prepare(&st, &mut sc);
         let sol = ctl.step(&sys, &st, sc.geometry().1, &hold, 0)?;
         for (j, &t) in sol.tensions.iter().enumerate() {
-            st.rest[j] = sys.tendon_length(&st, j) - t / k_t;
+            st.rest[j] = sc.tendon_lengths()[j] - t / k_t;
         }
         sys.step_prepared(&mut st, &mut sc, h);
         for _ in 1..sub {
@@ -245,7 +245,7 @@ pub fn simulate_with_progress(
         let (status, iterations, cost, msc) =
             (sol.status.name(), sol.iterations, sol.cost, sol.max_sigma);
         for (j, &t) in tensions.iter().enumerate() {
-            st.rest[j] = sys.tendon_length(&st, j) - t / k_t;
+            st.rest[j] = sc.tendon_lengths()[j] - t / k_t;
         }
         sc.acc.clear();
         sys.step_prepared(&mut st, &mut sc, h);

@@ -11,7 +11,7 @@
 //! 18 × 18 block and only the six object rows reach across the fingers. On the default hand this
 //! is about 1/6 of the dense factorization's work.
 
-use crate::kernels::{dot, simd_available, with_simd};
+use crate::kernels::{axpy, dot, simd_available, with_simd};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// Most bodies one column of Ḡ touches.
@@ -108,6 +108,41 @@ impl SparseGbar {
             .iter()
             .position(|&b| b == row / 6)
             .map_or(0.0, |s| c.wrench[s][row % 6])
+    }
+
+    /// For every column a in order, calls `f(a, gₐᵀ X)` with X of `nrhs` columns stored row by
+    /// row (`x[i * nrhs + r]`); `buf` holds the `nrhs` products.
+    pub fn tmul_many(
+        &self,
+        x: &[f64],
+        nrhs: usize,
+        buf: &mut [f64],
+        mut f: impl FnMut(usize, &[f64]),
+    ) {
+        #[inline(always)]
+        fn kernel(
+            cols: &[Column],
+            x: &[f64],
+            nrhs: usize,
+            buf: &mut [f64],
+            f: &mut impl FnMut(usize, &[f64]),
+        ) {
+            let out = &mut buf[..nrhs];
+            for (a, g) in cols.iter().enumerate() {
+                out.fill(0.0);
+                for (b, w) in g.body[..g.len].iter().zip(&g.wrench) {
+                    for (e, v) in w.iter().enumerate() {
+                        axpy(*v, &x[(6 * b + e) * nrhs..(6 * b + e + 1) * nrhs], out);
+                    }
+                }
+                f(a, out);
+            }
+        }
+        if simd_available() {
+            with_simd(|| kernel(&self.cols, x, nrhs, buf, &mut f));
+        } else {
+            kernel(&self.cols, x, nrhs, buf, &mut f);
+        }
     }
 
     /// The dense matrix (tests and diagnostics).
@@ -367,8 +402,14 @@ mod tests {
                 prop_assert!((many[3 * i + 1] - ones[i]).abs() < 1e-12);
                 prop_assert!((many[3 * i + 2] + x[i]).abs() < 1e-12);
             }
-            // Column products.
+            // Column products, one and two right-hand sides.
             let y: Vec<f64> = (0..24).map(|i| i as f64).collect();
+            let two: Vec<f64> = y.iter().flat_map(|v| [*v, -2.0 * v]).collect();
+            let mut buf = [0.0; 2];
+            g.tmul_many(&two, 2, &mut buf, |a, p| {
+                let d = cols[a].dot(&y);
+                assert!((p[0] - d).abs() < 1e-9 && (p[1] + 2.0 * d).abs() < 1e-9);
+            });
             for (j, c) in cols.iter().enumerate() {
                 let d: f64 = (0..24).map(|i| gd[(i, j)] * y[i]).sum();
                 prop_assert!((c.dot(&y) - d).abs() < 1e-9);

@@ -84,6 +84,11 @@ impl Scratch {
     pub fn geometry(&self) -> (&[ContactGeom], &SparseGbar) {
         (&self.geoms, &self.gbar)
     }
+
+    /// The tendon path lengths of the last [`System::prepare`] (m).
+    pub fn tendon_lengths(&self) -> &[f64] {
+        &self.lengths
+    }
 }
 
 /// Scratch buffers of a dynamics step.
@@ -96,6 +101,7 @@ pub struct Scratch {
     rhs: Vec<f64>,
     f0: Vec<f64>,
     spring: Vec<(f64, f64)>,
+    lengths: Vec<f64>,
     /// Accumulated forces of the current control interval.
     pub acc: Accumulator,
 }
@@ -152,6 +158,7 @@ impl System {
             rhs: vec![0.0; 6 * n],
             f0: vec![0.0; self.s + self.r],
             spring: vec![(0.0, 0.0); self.s + self.r],
+            lengths: vec![0.0; self.r],
             acc: Accumulator::new(self),
         }
     }
@@ -190,13 +197,21 @@ impl System {
         tendons::length(&pts[..n])
     }
 
-    /// Fills Ḡ = [G T] (16) at the state with connection geometries `geoms`:
-    /// 6n × (s + r), wrenches in {P} about the barycentres.
-    pub fn gbar(&self, st: &State, geoms: &[ContactGeom], out: &mut SparseGbar) {
+    /// Fills Ḡ = [G T] (16) at the state with connection geometries `geoms` (6n × (s + r),
+    /// wrenches in {P} about the barycentres) and the path length of every tendon into
+    /// `lengths` (m).
+    pub fn gbar(
+        &self,
+        st: &State,
+        geoms: &[ContactGeom],
+        out: &mut SparseGbar,
+        lengths: &mut [f64],
+    ) {
         self.gbar_connections(st, geoms, out);
         let mut pts = [(None, Vector3::zeros()); MAX_POINTS];
         for (j, route) in self.hand.tendons.iter().enumerate() {
             let n = tendons::world_points(route, &st.bodies, &mut pts);
+            lengths[j] = tendons::length(&pts[..n]);
             let col = &mut out.cols[self.s + j];
             tendons::for_each_unit_force(&pts[..n], |b, p, u| {
                 let pb = st.bodies[b].position();
@@ -286,11 +301,12 @@ impl System {
         self.step_prepared(st, sc, h);
     }
 
-    /// Evaluates the connection geometries and Ḡ at the state into `sc` (the controller at
-    /// the same instant reads them through [`Scratch::geometry`]).
+    /// Evaluates the connection geometries, Ḡ and the tendon lengths at the state into `sc`
+    /// (the controller at the same instant reads them through [`Scratch::geometry`] and
+    /// [`Scratch::tendon_lengths`]).
     pub fn prepare(&self, st: &State, sc: &mut Scratch) {
         self.geometries(st, &mut sc.geoms);
-        self.gbar(st, &sc.geoms, &mut sc.gbar);
+        self.gbar(st, &sc.geoms, &mut sc.gbar, &mut sc.lengths);
     }
 
     /// [`System::step`] after [`System::prepare`] at the same state.
@@ -320,11 +336,9 @@ impl System {
             sc.f0[o..o + m].copy_from_slice(&f[..m]);
             sc.spring[o..o + m].copy_from_slice(&springs[..m]);
         }
-        let mut pts = [(None, Vector3::zeros()); MAX_POINTS];
         let k_t = self.hand.spec.tendons.stiffness;
-        for (j, route) in self.hand.tendons.iter().enumerate() {
-            let n = tendons::world_points(route, &st.bodies, &mut pts);
-            let t = tendons::tension(tendons::length(&pts[..n]), st.rest[j], k_t);
+        for j in 0..self.r {
+            let t = tendons::tension(sc.lengths[j], st.rest[j], k_t);
             sc.f0[self.s + j] = t;
             sc.spring[self.s + j] = (if t > 0.0 { k_t } else { 0.0 }, 0.0);
         }
