@@ -92,8 +92,8 @@ impl Controller {
             kbar: sys.kbar(),
             selection: (0..sys.r).collect(),
             w: sys.envelope(),
-            x: vec![0.0; n6 * (1 + sys.r)],
-            gx: vec![0.0; 1 + sys.r],
+            x: vec![0.0; n6 * (1 + sys.r).next_multiple_of(4)],
+            gx: vec![0.0; (1 + sys.r).next_multiple_of(4)],
             fp: vec![0.0; dim],
             e: DMatrix::zeros(dim, sys.r),
         };
@@ -179,8 +179,10 @@ impl Controller {
                 "Ḡ K̄ Ḡᵀ is singular: the tendons and contacts cannot balance every wrench".into(),
             ));
         }
-        // X = W⁻¹ [F^B, Ḡ e_{s+j} for the selected tendons j], row by row.
-        let nrhs = 1 + self.selection.len();
+        // X = W⁻¹ [F^B, Ḡ e_{s+j} for the selected tendons j], row by row, padded with zero
+        // columns to a multiple of 4 (whole SIMD lanes in the inner loops).
+        let nsel = self.selection.len();
+        let nrhs = (1 + nsel).next_multiple_of(4);
         self.x.fill(0.0);
         for (r, v) in fb.iter().enumerate() {
             self.x[r * nrhs] = *v;
@@ -199,7 +201,7 @@ impl Controller {
         gbar.tmul_many(&self.x, nrhs, &mut self.gx, |row, p| {
             let k = kbar[row];
             fp[row] = k * p[0];
-            for (c, v) in p[1..].iter().enumerate() {
+            for (c, v) in p[1..1 + nsel].iter().enumerate() {
                 e[(row, c)] = -k * v;
             }
         });

@@ -279,23 +279,31 @@ impl Envelope {
     }
 }
 
-/// The envelope Cholesky of [`Envelope::factor`] (`a` row-major n × n, row i from `first[i]`).
+/// The envelope Cholesky of [`Envelope::factor`] (`a` row-major n × n, row i from `first[i]`),
+/// column by column (Cholesky–Crout): the entries below a diagonal are independent of each
+/// other, so their inner products overlap in the pipeline instead of forming the chain a
+/// row-by-row order would, and they are scaled by the reciprocal of the diagonal.
 #[inline(always)]
 fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
-    for i in 0..n {
-        let fi = first[i];
-        for j in fi..=i {
-            let k0 = fi.max(first[j]);
-            let mut s = a[i * n + j];
-            let (ri, rj) = (&a[i * n + k0..i * n + j], &a[j * n + k0..j * n + j]);
-            s -= dot(ri, rj);
-            if j < i {
-                a[i * n + j] = s / a[j * n + j];
-            } else if s > 0.0 && s.is_finite() {
-                a[i * n + i] = s.sqrt();
-            } else {
-                return false;
+    for j in 0..n {
+        let fj = first[j];
+        let s = a[j * n + j] - dot(&a[j * n + fj..j * n + j], &a[j * n + fj..j * n + j]);
+        if !(s > 0.0 && s.is_finite()) {
+            return false;
+        }
+        let d = s.sqrt();
+        a[j * n + j] = d;
+        let inv = 1.0 / d;
+        for i in j + 1..n {
+            let fi = first[i];
+            if fi > j {
+                continue;
             }
+            let k0 = fi.max(fj);
+            let (top, bottom) = a.split_at_mut(i * n);
+            let rj = &top[j * n + k0..j * n + j];
+            let ri = &mut bottom[..n];
+            ri[j] = (ri[j] - dot(&ri[k0..j], rj)) * inv;
         }
     }
     true
