@@ -294,8 +294,7 @@ fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
         let d = s.sqrt();
         a[j * n + j] = d;
         let inv = 1.0 / d;
-        for i in j + 1..n {
-            let fi = first[i];
+        for (i, &fi) in first.iter().enumerate().skip(j + 1) {
             if fi > j {
                 continue;
             }
