@@ -61,19 +61,21 @@ pub fn psi_between(frame_i: &Matrix3<f64>, frame_k: &Matrix3<f64>) -> f64 {
     (-xk.dot(&frame_i.column(1))).atan2(xk.dot(&frame_i.column(0)))
 }
 
-/// Pseudo-inverse of a symmetric 2×2 matrix (eigenvalues below `1e-9 ·` the largest are dropped).
+/// Pseudo-inverse of a symmetric 2×2 matrix (eigenvalues below `1e-9 ·` the largest in
+/// modulus are dropped), in closed form: both kept, the inverse; one kept, λ, with the other μ,
+/// (A − μ I) / ((λ − μ) λ), since A − μ I = (λ − μ) v vᵀ for the unit eigenvector v of λ.
 fn pinv_sym2(a: &Matrix2<f64>) -> Matrix2<f64> {
-    let s = nalgebra::SymmetricEigen::new(*a);
-    let lmax = s.eigenvalues.amax();
-    let mut out = Matrix2::zeros();
-    for j in 0..2 {
-        let l = s.eigenvalues[j];
-        if l.abs() > 1e-9 * lmax && l != 0.0 {
-            let v = s.eigenvectors.column(j);
-            out += v * v.transpose() / l;
-        }
+    let (p, q, b) = (a[(0, 0)], a[(1, 1)], a[(0, 1)]);
+    let (m, r) = (0.5 * (p + q), (0.25 * (p - q) * (p - q) + b * b).sqrt());
+    let (l1, l2) = (m + r, m - r);
+    let lmax = l1.abs().max(l2.abs());
+    let keep = |l: f64| l.abs() > 1e-9 * lmax && l != 0.0;
+    match (keep(l1), keep(l2)) {
+        (true, true) => Matrix2::new(q, -b, -b, p) / (p * q - b * b),
+        (true, false) => (a - Matrix2::identity() * l2) / ((l1 - l2) * l1),
+        (false, true) => (a - Matrix2::identity() * l1) / ((l2 - l1) * l2),
+        (false, false) => Matrix2::zeros(),
     }
-    out
 }
 
 /// Montana's equations (14): rates of (α_i, α_k, ψ) for the rolling angular velocity
@@ -360,5 +362,42 @@ mod tests {
         let (t_end, steps) = (0.3, 600);
         let path = integrate(&hi, &hk, c0, omega, t_end, steps);
         assert_rolls(&hi, &hk, &path, omega, t_end / steps as f64);
+    }
+
+    #[test]
+    fn closed_form_pseudo_inverse_matches_the_eigen_decomposition() {
+        let eigen_pinv = |a: &Matrix2<f64>| {
+            let s = nalgebra::SymmetricEigen::new(*a);
+            let lmax = s.eigenvalues.amax();
+            let mut out = Matrix2::zeros();
+            for j in 0..2 {
+                let l = s.eigenvalues[j];
+                if l.abs() > 1e-9 * lmax && l != 0.0 {
+                    let v = s.eigenvectors.column(j);
+                    out += v * v.transpose() / l;
+                }
+            }
+            out
+        };
+        let mut cases = vec![
+            Matrix2::new(2.0, 0.0, 0.0, 0.0),
+            Matrix2::new(1.0, 1.0, 1.0, 1.0),
+            Matrix2::new(0.0, 0.0, 0.0, 0.0),
+            Matrix2::new(-3.0, 0.5, 0.5, 2.0),
+            Matrix2::new(0.0, -1.0, -1.0, 0.0),
+        ];
+        for k in 0..200 {
+            let t = k as f64 * 0.37;
+            cases.push(Matrix2::new(
+                t.sin() * 50.0,
+                t.cos(),
+                t.cos(),
+                (1.7 * t).sin() * 80.0,
+            ));
+        }
+        for a in cases {
+            let (x, y) = (pinv_sym2(&a), eigen_pinv(&a));
+            assert!((x - y).amax() <= 1e-9 * (1.0 + y.amax()), "{a} {x} {y}");
+        }
     }
 }

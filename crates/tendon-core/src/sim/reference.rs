@@ -116,6 +116,9 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
             // that row out lets the pad twist, so A_f keeps KEPT rows.
             let mut a = SMatrix::<f64, KEPT, 18>::zeros();
             let mut rhs = SVector::<f64, KEPT>::zeros();
+            // Columns [lo, hi) of row i: the phalanges its connection touches (a joint two
+            // neighbours, the saddle and the pad one).
+            let (mut lo, mut hi) = ([18usize; KEPT], [0usize; KEPT]);
             for row in 0..KEPT {
                 let col = &g.cols[c0 + row];
                 let mut ao = 0.0;
@@ -123,8 +126,10 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                     if b == obj {
                         ao = w[0] * s.v.x + w[1] * s.v.y + w[2] * s.v.z;
                     } else {
+                        let l = 6 * (b - 3 * f);
+                        (lo[row], hi[row]) = (lo[row].min(l), hi[row].max(l + 6));
                         for (e, v) in w.iter().enumerate() {
-                            a[(row, 6 * (b - 3 * f) + e)] = *v;
+                            a[(row, l + e)] = *v;
                         }
                     }
                 }
@@ -155,12 +160,23 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                     k as f64 * dt
                 ))
             };
-            let chol = (a * a.transpose()).cholesky().ok_or_else(singular)?;
+            // A Aᵀ over the overlapping supports only (block tridiagonal).
+            let mut aat = SMatrix::<f64, KEPT, KEPT>::zeros();
+            for i in 0..KEPT {
+                for j in 0..=i {
+                    let v: f64 = (lo[i].max(lo[j])..hi[i].min(hi[j]))
+                        .map(|c| a[(i, c)] * a[(j, c)])
+                        .sum();
+                    aat[(i, j)] = v;
+                    aat[(j, i)] = v;
+                }
+            }
+            let chol = aat.cholesky().ok_or_else(singular)?;
             let diag = chol.l_dirty().diagonal();
             if diag.min().is_nan() || diag.min() <= SINGULAR_RATIO * diag.max() {
                 return Err(singular());
             }
-            let mut z = a.transpose() * chol.solve(&rhs);
+
             // Posture task in the null space (the self-motion): z −= λ_n (I − A⁺A) w with
             // w = M^(1/2) e, e the pose error from t = 0 — a gradient step towards the initial
             // posture that moves no contact.
@@ -177,8 +193,11 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                 w.fixed_rows_mut::<3>(6 * b).copy_from(&ep);
                 w.fixed_rows_mut::<3>(6 * b + 3).copy_from(&(sq * er));
             }
-            let pw = w - a.transpose() * chol.solve(&(a * w));
-            z -= POSTURE_GAIN * pw;
+            // Both solves at once: (A Aᵀ)⁻¹ [b, A w].
+            let mut both = SMatrix::<f64, KEPT, 2>::from_columns(&[rhs, a * w]);
+            chol.solve_mut(&mut both);
+            let sol = a.transpose() * both;
+            let z = sol.column(0) - POSTURE_GAIN * (w - sol.column(1));
             let mut x = SVector::<f64, 18>::zeros();
             for b in 0..3 {
                 let (sl, ref ia) = scales[b];
