@@ -9,7 +9,7 @@
 //! is zero left of `first[i]`, the first row of the lowest-numbered body coupled to body(i), and
 //! the Cholesky factor L keeps that envelope (no fill outside it): each finger is a dense
 //! 18 × 18 block and only the six object rows reach across the fingers. On the default hand this
-//! is about 1/6 of the dense factorization's work.
+//! is about 1/6 of the dense factorization's work. The factorization runs by 6 × 6 body blocks.
 
 use crate::kernels::{axpy, dot, simd_available, with_simd};
 use nalgebra::{DMatrix, Matrix3, Vector3};
@@ -279,30 +279,94 @@ impl Envelope {
     }
 }
 
-/// The envelope Cholesky of [`Envelope::factor`] (`a` row-major n × n, row i from `first[i]`),
-/// column by column (Cholesky–Crout): the entries below a diagonal are independent of each
-/// other, so their inner products overlap in the pipeline instead of forming the chain a
-/// row-by-row order would, and they are scaled by the reciprocal of the diagonal.
+/// A 6 × 6 block (one body's coordinates against another's), row-major.
+type Block = [[f64; 6]; 6];
+
+/// Block (`bi`, `bj`) of the row-major n × n matrix `a`.
+#[inline(always)]
+fn load(a: &[f64], n: usize, bi: usize, bj: usize) -> Block {
+    let mut m = [[0.0; 6]; 6];
+    for (r, row) in m.iter_mut().enumerate() {
+        row.copy_from_slice(&a[(6 * bi + r) * n + 6 * bj..][..6]);
+    }
+    m
+}
+
+/// Writes block (`bi`, `bj`); of a diagonal block only the lower triangle.
+#[inline(always)]
+fn store(a: &mut [f64], n: usize, bi: usize, bj: usize, m: &Block) {
+    for (r, row) in m.iter().enumerate() {
+        let width = if bi == bj { r + 1 } else { 6 };
+        a[(6 * bi + r) * n + 6 * bj..][..width].copy_from_slice(&row[..width]);
+    }
+}
+
+/// t −= x yᵀ.
+#[inline(always)]
+fn sub_mul_t(t: &mut Block, x: &Block, y: &Block) {
+    let mut yt = [[0.0; 6]; 6];
+    for (r, row) in y.iter().enumerate() {
+        for (c, v) in row.iter().enumerate() {
+            yt[c][r] = *v;
+        }
+    }
+    for (tr, xr) in t.iter_mut().zip(x) {
+        for (xk, ytk) in xr.iter().zip(&yt) {
+            for (e, v) in tr.iter_mut().zip(ytk) {
+                *e -= xk * v;
+            }
+        }
+    }
+}
+
+/// The envelope Cholesky of [`Envelope::factor`] (`a` row-major n × n, row i from `first[i]`,
+/// which is a multiple of six) by 6 × 6 blocks, one per pair of bodies (block Cholesky–Crout):
+/// for block column J, L_JJ = chol(A_JJ − Σ_K L_JK L_JKᵀ) and, for every block row I below
+/// whose envelope reaches J, L_IJ = (A_IJ − Σ_K L_IK L_JKᵀ) L_JJ⁻ᵀ by substitution, K running
+/// over the blocks inside both envelopes. The element operations are those of the scalar
+/// column-by-column Cholesky in another order; whole blocks keep the inner loops at fixed
+/// length six (unrolled, in registers) instead of the many short inner products of the scalar
+/// form, whose loop overhead dominated.
 #[inline(always)]
 fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
-    for j in 0..n {
-        let fj = first[j];
-        let s = a[j * n + j] - dot(&a[j * n + fj..j * n + j], &a[j * n + fj..j * n + j]);
-        if !(s > 0.0 && s.is_finite()) {
-            return false;
+    let nb = n / 6;
+    let low = |b: usize| first[6 * b] / 6;
+    for j in 0..nb {
+        let lj = low(j);
+        let mut s = load(a, n, j, j);
+        for k in lj..j {
+            let x = load(a, n, j, k);
+            sub_mul_t(&mut s, &x, &x);
         }
-        let d = s.sqrt();
-        a[j * n + j] = d;
-        let inv = 1.0 / d;
-        for (i, &fi) in first.iter().enumerate().skip(j + 1) {
-            if fi > j {
+        let mut inv = [0.0; 6];
+        for c in 0..6 {
+            let d = s[c][c] - dot(&s[c][..c], &s[c][..c]);
+            if !(d > 0.0 && d.is_finite()) {
+                return false;
+            }
+            s[c][c] = d.sqrt();
+            inv[c] = 1.0 / s[c][c];
+            let sc = s[c];
+            for sr in s.iter_mut().skip(c + 1) {
+                sr[c] = (sr[c] - dot(&sr[..c], &sc[..c])) * inv[c];
+            }
+        }
+        store(a, n, j, j, &s);
+        for i in j + 1..nb {
+            let li = low(i);
+            if li > j {
                 continue;
             }
-            let k0 = fi.max(fj);
-            let (top, bottom) = a.split_at_mut(i * n);
-            let rj = &top[j * n + k0..j * n + j];
-            let ri = &mut bottom[..n];
-            ri[j] = (ri[j] - dot(&ri[k0..j], rj)) * inv;
+            let mut t = load(a, n, i, j);
+            for k in li.max(lj)..j {
+                sub_mul_t(&mut t, &load(a, n, i, k), &load(a, n, j, k));
+            }
+            for c in 0..6 {
+                for tr in t.iter_mut() {
+                    tr[c] = (tr[c] - dot(&tr[..c], &s[c][..c])) * inv[c];
+                }
+            }
+            store(a, n, i, j, &t);
         }
     }
     true
