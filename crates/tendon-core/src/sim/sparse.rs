@@ -282,14 +282,15 @@ impl Envelope {
 /// A 6 × 6 block (one body's coordinates against another's), row-major.
 type Block = [[f64; 6]; 6];
 
-/// Block (`bi`, `bj`) of the row-major n × n matrix `a`.
+/// Copies block (`bi`, `bj`) of the row-major n × n matrix `a` into `m`.
 #[inline(always)]
-fn load(a: &[f64], n: usize, bi: usize, bj: usize) -> Block {
-    let mut m = [[0.0; 6]; 6];
+fn load(a: &[f64], n: usize, bi: usize, bj: usize, m: &mut Block) {
     for (r, row) in m.iter_mut().enumerate() {
-        row.copy_from_slice(&a[(6 * bi + r) * n + 6 * bj..][..6]);
+        let src = &a[(6 * bi + r) * n + 6 * bj..][..6];
+        for (d, v) in row.iter_mut().zip(src) {
+            *d = *v;
+        }
     }
-    m
 }
 
 /// Writes block (`bi`, `bj`); of a diagonal block only the lower triangle.
@@ -297,21 +298,26 @@ fn load(a: &[f64], n: usize, bi: usize, bj: usize) -> Block {
 fn store(a: &mut [f64], n: usize, bi: usize, bj: usize, m: &Block) {
     for (r, row) in m.iter().enumerate() {
         let width = if bi == bj { r + 1 } else { 6 };
-        a[(6 * bi + r) * n + 6 * bj..][..width].copy_from_slice(&row[..width]);
+        let dst = &mut a[(6 * bi + r) * n + 6 * bj..][..width];
+        for (d, v) in dst.iter_mut().zip(row) {
+            *d = *v;
+        }
     }
 }
 
-/// t −= x yᵀ.
+/// t −= X Yᵀ for the blocks X = (`bi`, `bk`) and Y = (`bj`, `bk`) of `a`.
 #[inline(always)]
-fn sub_mul_t(t: &mut Block, x: &Block, y: &Block) {
+fn sub_mul_t(t: &mut Block, a: &[f64], n: usize, (bi, bj, bk): (usize, usize, usize)) {
     let mut yt = [[0.0; 6]; 6];
-    for (r, row) in y.iter().enumerate() {
-        for (c, v) in row.iter().enumerate() {
-            yt[c][r] = *v;
+    for c in 0..6 {
+        let y = &a[(6 * bj + c) * n + 6 * bk..][..6];
+        for (k, v) in y.iter().enumerate() {
+            yt[k][c] = *v;
         }
     }
-    for (tr, xr) in t.iter_mut().zip(x) {
-        for (xk, ytk) in xr.iter().zip(&yt) {
+    for (r, tr) in t.iter_mut().enumerate() {
+        let x = &a[(6 * bi + r) * n + 6 * bk..][..6];
+        for (xk, ytk) in x.iter().zip(&yt) {
             for (e, v) in tr.iter_mut().zip(ytk) {
                 *e -= xk * v;
             }
@@ -333,10 +339,10 @@ fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
     let low = |b: usize| first[6 * b] / 6;
     for j in 0..nb {
         let lj = low(j);
-        let mut s = load(a, n, j, j);
+        let mut s = [[0.0; 6]; 6];
+        load(a, n, j, j, &mut s);
         for k in lj..j {
-            let x = load(a, n, j, k);
-            sub_mul_t(&mut s, &x, &x);
+            sub_mul_t(&mut s, a, n, (j, j, k));
         }
         let mut inv = [0.0; 6];
         for c in 0..6 {
@@ -357,9 +363,10 @@ fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
             if li > j {
                 continue;
             }
-            let mut t = load(a, n, i, j);
+            let mut t = [[0.0; 6]; 6];
+            load(a, n, i, j, &mut t);
             for k in li.max(lj)..j {
-                sub_mul_t(&mut t, &load(a, n, i, k), &load(a, n, j, k));
+                sub_mul_t(&mut t, a, n, (i, j, k));
             }
             for c in 0..6 {
                 for tr in t.iter_mut() {
