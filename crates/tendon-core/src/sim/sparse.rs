@@ -11,7 +11,51 @@
 //! 18 × 18 block and only the six object rows reach across the fingers. On the default hand this
 //! is about 1/6 of the dense factorization's work. The factorization runs by 6 × 6 body blocks.
 
-use crate::kernels::{axpy, dot, simd_available, with_simd};
+use crate::kernels::{dot, simd_available, with_simd};
+
+/// Evaluates `$whole` with the lane count `$nrhs` as the constant `N` when it is a multiple
+/// of four up to 32 (the right-hand sides of a row then fit in registers), `$each` otherwise.
+/// Used inside `#[inline(always)]` functions run by [`with_simd`] (a closure with more in it
+/// than one call is not always inlined into the AVX2/FMA function).
+macro_rules! lanes {
+    ($nrhs:expr, |$n:ident| $whole:expr, $each:expr) => {
+        match $nrhs {
+            4 => {
+                const $n: usize = 4;
+                $whole
+            }
+            8 => {
+                const $n: usize = 8;
+                $whole
+            }
+            12 => {
+                const $n: usize = 12;
+                $whole
+            }
+            16 => {
+                const $n: usize = 16;
+                $whole
+            }
+            20 => {
+                const $n: usize = 20;
+                $whole
+            }
+            24 => {
+                const $n: usize = 24;
+                $whole
+            }
+            28 => {
+                const $n: usize = 28;
+                $whole
+            }
+            32 => {
+                const $n: usize = 32;
+                $whole
+            }
+            _ => $each,
+        }
+    };
+}
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// Most bodies one column of Ḡ touches.
@@ -111,7 +155,8 @@ impl SparseGbar {
     }
 
     /// For every column a in order, calls `f(a, gₐᵀ X)` with X of `nrhs` columns stored row by
-    /// row (`x[i * nrhs + r]`); `buf` holds the `nrhs` products.
+    /// row (`x[i * nrhs + r]`); `buf` holds the `nrhs` products when `nrhs` is not one of the
+    /// lane counts of [`lanes!`].
     pub fn tmul_many(
         &self,
         x: &[f64],
@@ -119,29 +164,53 @@ impl SparseGbar {
         buf: &mut [f64],
         mut f: impl FnMut(usize, &[f64]),
     ) {
+        /// All columns with N lanes at once, the products in registers.
         #[inline(always)]
-        fn kernel(
+        fn whole<const N: usize>(cols: &[Column], x: &[f64], f: &mut impl FnMut(usize, &[f64])) {
+            for (a, g) in cols.iter().enumerate() {
+                let mut out = [0.0; N];
+                column_lanes::<N>(g, x, N, 0, &mut out);
+                f(a, &out);
+            }
+        }
+        /// Any lane count, one lane at a time into `buf`.
+        #[inline(always)]
+        fn each(
             cols: &[Column],
             x: &[f64],
             nrhs: usize,
             buf: &mut [f64],
             f: &mut impl FnMut(usize, &[f64]),
         ) {
-            let out = &mut buf[..nrhs];
             for (a, g) in cols.iter().enumerate() {
-                out.fill(0.0);
-                for (b, w) in g.body[..g.len].iter().zip(&g.wrench) {
-                    for (e, v) in w.iter().enumerate() {
-                        axpy(*v, &x[(6 * b + e) * nrhs..(6 * b + e + 1) * nrhs], out);
-                    }
+                for c in 0..nrhs {
+                    column_lanes::<1>(g, x, nrhs, c, &mut buf[c..c + 1]);
                 }
-                f(a, out);
+                f(a, &buf[..nrhs]);
             }
         }
+        /// The lane dispatch.
+        #[inline(always)]
+        fn run(
+            cols: &[Column],
+            x: &[f64],
+            nrhs: usize,
+            buf: &mut [f64],
+            f: &mut impl FnMut(usize, &[f64]),
+        ) {
+            lanes!(
+                nrhs,
+                |N| whole::<N>(cols, x, f),
+                each(cols, x, nrhs, buf, f)
+            )
+        }
         if simd_available() {
-            with_simd(|| kernel(&self.cols, x, nrhs, buf, &mut f));
+            with_simd(
+                #[inline(always)]
+                || run(&self.cols, x, nrhs, buf, &mut f),
+            );
         } else {
-            kernel(&self.cols, x, nrhs, buf, &mut f);
+            run(&self.cols, x, nrhs, buf, &mut f);
         }
     }
 
@@ -252,10 +321,14 @@ impl Envelope {
     /// is row i of column r), after [`Envelope::factor`]; the inner loops run over the
     /// right-hand sides.
     pub fn solve_many(&self, x: &mut [f64], nrhs: usize) {
+        let (n, first, a) = (self.n, self.first.as_slice(), self.a.as_slice());
         if self.simd {
-            with_simd(|| solve_envelope(self.n, &self.first, &self.a, x, nrhs))
+            with_simd(
+                #[inline(always)]
+                || solve_lanes(n, first, a, x, nrhs),
+            );
         } else {
-            solve_envelope(self.n, &self.first, &self.a, x, nrhs)
+            solve_lanes(n, first, a, x, nrhs);
         }
     }
 
@@ -379,32 +452,107 @@ fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
     true
 }
 
-/// The multi-right-hand-side solve of [`Envelope::solve_many`].
+/// Both substitutions of [`Envelope::solve_many`], dispatched on the lane count.
 #[inline(always)]
-fn solve_envelope(n: usize, first: &[usize], a: &[f64], x: &mut [f64], nrhs: usize) {
+fn solve_lanes(n: usize, first: &[usize], a: &[f64], x: &mut [f64], nrhs: usize) {
+    lanes!(
+        nrhs,
+        |N| forward::<N>(n, first, a, x, N, 0),
+        (0..nrhs).for_each(|c| forward::<1>(n, first, a, x, nrhs, c))
+    );
+    lanes!(
+        nrhs,
+        |N| backward::<N>(n, first, a, x, N, 0),
+        (0..nrhs).for_each(|c| backward::<1>(n, first, a, x, nrhs, c))
+    );
+}
+
+/// Lanes [c, c + W) of the forward substitution L Y = B of [`Envelope::solve_many`] (rows
+/// of `stride` lanes), in gather form: y_i = (b_i − Σ_{k<i} L_ik y_k) / L_ii with the sums in
+/// registers, two sets (alternate k) so that consecutive fused multiply-adds do not wait for
+/// each other.
+#[inline(always)]
+fn forward<const W: usize>(
+    n: usize,
+    first: &[usize],
+    a: &[f64],
+    x: &mut [f64],
+    stride: usize,
+    c: usize,
+) {
     for i in 0..n {
         let fi = first[i];
-        let (done, rest) = x.split_at_mut(i * nrhs);
-        let xi = &mut rest[..nrhs];
-        for (k, &l) in (fi..i).zip(&a[i * n + fi..i * n + i]) {
-            for (t, &xk) in xi.iter_mut().zip(&done[k * nrhs..k * nrhs + nrhs]) {
-                *t -= l * xk;
+        let row = &a[i * n + fi..i * n + i];
+        let (mut s0, mut s1) = ([0.0; W], [0.0; W]);
+        let pairs = row.chunks_exact(2);
+        if let [l] = pairs.remainder() {
+            let xk = &x[(i - 1) * stride + c..][..W];
+            for r in 0..W {
+                s0[r] += l * xk[r];
+            }
+        }
+        for (p, l) in pairs.enumerate() {
+            let k = fi + 2 * p;
+            let x0 = &x[k * stride + c..][..W];
+            let x1 = &x[(k + 1) * stride + c..][..W];
+            for r in 0..W {
+                s0[r] += l[0] * x0[r];
+                s1[r] += l[1] * x1[r];
             }
         }
         let d = 1.0 / a[i * n + i];
-        xi.iter_mut().for_each(|t| *t *= d);
+        for (r, t) in x[i * stride + c..][..W].iter_mut().enumerate() {
+            *t = (*t - (s0[r] + s1[r])) * d;
+        }
     }
+}
+
+/// Lanes [c, c + W) of the backward substitution Lᵀ X = Y of [`Envelope::solve_many`]: x_i
+/// is final once the rows below have been subtracted; it is then scattered into the rows
+/// above (held in registers meanwhile).
+#[inline(always)]
+fn backward<const W: usize>(
+    n: usize,
+    first: &[usize],
+    a: &[f64],
+    x: &mut [f64],
+    stride: usize,
+    c: usize,
+) {
     for i in (0..n).rev() {
         let fi = first[i];
         let d = 1.0 / a[i * n + i];
-        let (head, rest) = x.split_at_mut(i * nrhs);
-        let xi = &mut rest[..nrhs];
-        xi.iter_mut().for_each(|t| *t *= d);
+        let mut xi = [0.0; W];
+        for (v, t) in xi.iter_mut().zip(&mut x[i * stride + c..][..W]) {
+            *t *= d;
+            *v = *t;
+        }
         for (k, &l) in (fi..i).zip(&a[i * n + fi..i * n + i]) {
-            for (t, &v) in head[k * nrhs..k * nrhs + nrhs].iter_mut().zip(xi.iter()) {
+            for (t, v) in x[k * stride + c..][..W].iter_mut().zip(&xi) {
                 *t -= l * v;
             }
         }
+    }
+}
+
+/// Lanes [c, c + W) of gᵀ X (rows of X of `stride` lanes) into `out`, the sums in registers
+/// (two sets, even and odd coordinates, so that consecutive fused multiply-adds do not wait
+/// for each other).
+#[inline(always)]
+fn column_lanes<const W: usize>(g: &Column, x: &[f64], stride: usize, c: usize, out: &mut [f64]) {
+    let (mut s0, mut s1) = ([0.0; W], [0.0; W]);
+    for (b, w) in g.body[..g.len].iter().zip(&g.wrench) {
+        for e in 0..3 {
+            let x0 = &x[(6 * b + 2 * e) * stride + c..][..W];
+            let x1 = &x[(6 * b + 2 * e + 1) * stride + c..][..W];
+            for r in 0..W {
+                s0[r] += w[2 * e] * x0[r];
+                s1[r] += w[2 * e + 1] * x1[r];
+            }
+        }
+    }
+    for (r, o) in out[..W].iter_mut().enumerate() {
+        *o = s0[r] + s1[r];
     }
 }
 
@@ -480,13 +628,30 @@ mod tests {
                 prop_assert!((many[3 * i + 1] - ones[i]).abs() < 1e-12);
                 prop_assert!((many[3 * i + 2] + x[i]).abs() < 1e-12);
             }
-            // Column products, one and two right-hand sides.
+            // Four right-hand sides (the fixed-lane kernels) give the single solves too.
+            let mut four: Vec<f64> = (0..24).flat_map(|i| [b[i], 1.0, -b[i], 2.0]).collect();
+            env.solve_many(&mut four, 4);
+            for i in 0..24 {
+                prop_assert!((four[4 * i] - x[i]).abs() < 1e-12);
+                prop_assert!((four[4 * i + 1] - ones[i]).abs() < 1e-12);
+                prop_assert!((four[4 * i + 2] + x[i]).abs() < 1e-12);
+                prop_assert!((four[4 * i + 3] - 2.0 * ones[i]).abs() < 1e-12);
+            }
+            // Column products, one, two and four right-hand sides.
             let y: Vec<f64> = (0..24).map(|i| i as f64).collect();
             let two: Vec<f64> = y.iter().flat_map(|v| [*v, -2.0 * v]).collect();
             let mut buf = [0.0; 2];
             g.tmul_many(&two, 2, &mut buf, |a, p| {
                 let d = cols[a].dot(&y);
                 assert!((p[0] - d).abs() < 1e-9 && (p[1] + 2.0 * d).abs() < 1e-9);
+            });
+            let quad: Vec<f64> = y.iter().flat_map(|v| [*v, -2.0 * v, 0.0, 1.0]).collect();
+            let mut buf4 = [0.0; 4];
+            let unit: Vec<f64> = vec![1.0; 24];
+            g.tmul_many(&quad, 4, &mut buf4, |a, p| {
+                let (d, o) = (cols[a].dot(&y), cols[a].dot(&unit));
+                assert!((p[0] - d).abs() < 1e-9 && (p[1] + 2.0 * d).abs() < 1e-9);
+                assert!(p[2] == 0.0 && (p[3] - o).abs() < 1e-9);
             });
             for (j, c) in cols.iter().enumerate() {
                 let d: f64 = (0..24).map(|i| gd[(i, j)] * y[i]).sum();
