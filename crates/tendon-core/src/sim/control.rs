@@ -171,9 +171,8 @@ impl Controller {
     /// by the envelope Cholesky of [`super::sparse`].
     fn distribute(&mut self, sys: &System, gbar: &SparseGbar, fb: &DVector<f64>) -> Result<()> {
         self.w.clear();
-        for (col, &k) in gbar.cols.iter().zip(&self.kbar) {
-            self.w.add_outer(col, k);
-        }
+        self.w
+            .add_outers(gbar.cols.iter().zip(self.kbar.iter().copied()));
         if !self.w.factor() {
             return Err(TendonError::Infeasible(
                 "Ḡ K̄ Ḡᵀ is singular: the tendons and contacts cannot balance every wrench".into(),

@@ -264,24 +264,16 @@ impl Envelope {
         }
     }
 
-    /// Adds k g gᵀ.
-    pub fn add_outer(&mut self, g: &Column, k: f64) {
-        for p in 0..g.len {
-            for q in 0..g.len {
-                let (bp, bq) = (g.body[p], g.body[q]);
-                if bq > bp {
-                    continue;
-                }
-                let (wp, wq) = (&g.wrench[p], &g.wrench[q]);
-                for (r, &x) in wp.iter().enumerate() {
-                    let i = 6 * bp + r;
-                    let cmax = if bp == bq { r + 1 } else { 6 };
-                    let row = &mut self.a[i * self.n + 6 * bq..i * self.n + 6 * bq + cmax];
-                    for (e, &y) in row.iter_mut().zip(wq) {
-                        *e += k * x * y;
-                    }
-                }
-            }
+    /// Adds k g gᵀ for every pair (g, k).
+    pub fn add_outers<'a>(&mut self, terms: impl Iterator<Item = (&'a Column, f64)>) {
+        let (n, a) = (self.n, self.a.as_mut_slice());
+        if self.simd {
+            with_simd(
+                #[inline(always)]
+                || terms.for_each(|(g, k)| add_outer(n, a, g, k)),
+            );
+        } else {
+            terms.for_each(|(g, k)| add_outer(n, a, g, k));
         }
     }
 
@@ -347,6 +339,29 @@ impl Envelope {
             let fi = self.first[i];
             for (xk, a) in x[fi..i].iter_mut().zip(&self.a[i * n + fi..i * n + i]) {
                 *xk -= a * xi;
+            }
+        }
+    }
+}
+
+/// Adds k g gᵀ to the lower triangle of the row-major n × n matrix `a` (an off-diagonal
+/// block in full, a diagonal block on and below its diagonal).
+#[inline(always)]
+fn add_outer(n: usize, a: &mut [f64], g: &Column, k: f64) {
+    for p in 0..g.len {
+        let bp = g.body[p];
+        let kw: [f64; 6] = std::array::from_fn(|r| k * g.wrench[p][r]);
+        for q in 0..g.len {
+            let (bq, wq) = (g.body[q], &g.wrench[q]);
+            if bq > bp {
+                continue;
+            }
+            for (r, &x) in kw.iter().enumerate() {
+                let width = if bp == bq { r + 1 } else { 6 };
+                let row = &mut a[(6 * bp + r) * n + 6 * bq..][..width];
+                for (e, &y) in row.iter_mut().zip(wq) {
+                    *e += x * y;
+                }
             }
         }
     }
@@ -419,7 +434,10 @@ fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
         }
         let mut inv = [0.0; 6];
         for c in 0..6 {
-            let d = s[c][c] - dot(&s[c][..c], &s[c][..c]);
+            let mut d = s[c][c];
+            for v in &s[c][..c] {
+                d -= v * v;
+            }
             if !(d > 0.0 && d.is_finite()) {
                 return false;
             }
@@ -427,7 +445,11 @@ fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
             inv[c] = 1.0 / s[c][c];
             let sc = s[c];
             for sr in s.iter_mut().skip(c + 1) {
-                sr[c] = (sr[c] - dot(&sr[..c], &sc[..c])) * inv[c];
+                let mut v = sr[c];
+                for (x, y) in sr[..c].iter().zip(&sc[..c]) {
+                    v -= x * y;
+                }
+                sr[c] = v * inv[c];
             }
         }
         store(a, n, j, j, &s);
@@ -441,9 +463,28 @@ fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
             for k in li.max(lj)..j {
                 sub_mul_t(&mut t, a, n, (i, j, k));
             }
+            // T L_JJ⁻ᵀ column by column on the columns of T (rows of its transpose):
+            // col_c = (col_c − Σ_{c'<c} L_cc' col_c') / L_cc.
+            let mut tt = [[0.0; 6]; 6];
+            for (r, tr) in t.iter().enumerate() {
+                for (c, v) in tr.iter().enumerate() {
+                    tt[c][r] = *v;
+                }
+            }
             for c in 0..6 {
-                for tr in t.iter_mut() {
-                    tr[c] = (tr[c] - dot(&tr[..c], &s[c][..c])) * inv[c];
+                for cp in 0..c {
+                    let (l, prev) = (s[c][cp], tt[cp]);
+                    for (e, p) in tt[c].iter_mut().zip(&prev) {
+                        *e -= l * p;
+                    }
+                }
+                for e in tt[c].iter_mut() {
+                    *e *= inv[c];
+                }
+            }
+            for (r, tr) in t.iter_mut().enumerate() {
+                for (c, v) in tr.iter_mut().enumerate() {
+                    *v = tt[c][r];
                 }
             }
             store(a, n, i, j, &t);
@@ -595,7 +636,7 @@ mod tests {
             let gd = g.to_dense();
             let mut dense = DMatrix::zeros(24, 24);
             for (j, c) in cols.iter().enumerate() {
-                env.add_outer(c, k[j % k.len()]);
+                env.add_outers(std::iter::once((c, k[j % k.len()])));
                 dense += k[j % k.len()] * gd.column(j) * gd.column(j).transpose();
             }
             let jm = Matrix3::new(2.0, 0.1, 0.0, 0.1, 1.5, 0.2, 0.0, 0.2, 1.0);
@@ -665,7 +706,7 @@ mod tests {
         let mut c = Column::default();
         c.add(0, &Vector3::x(), &Vector3::zeros());
         let mut env = Envelope::for_columns(1, [&[0usize][..]]);
-        env.add_outer(&c, 1.0);
+        env.add_outers(std::iter::once((&c, 1.0)));
         assert!(!env.factor());
     }
 }

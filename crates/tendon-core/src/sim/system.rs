@@ -345,13 +345,20 @@ impl System {
         // For every component ∂f/∂θ = −k gᵀ: a contact spring extends at gᵀθ̇ and pushes back,
         // a tendon (its column along the pull) shortens at gᵀθ̇ and slackens.
         for (a, col) in sc.gbar.cols.iter().enumerate() {
-            let (k, c) = sc.spring[a];
+            let k = sc.spring[a].0;
             col.axpy(h * sc.f0[a], &mut sc.rhs);
-            if k > 0.0 || c > 0.0 {
-                sc.env.add_outer(col, h * c + h2 * k);
+            if k > 0.0 {
                 col.axpy(-h2 * k * col.dot(&sc.vel), &mut sc.rhs);
             }
         }
+        sc.env.add_outers(
+            sc.gbar
+                .cols
+                .iter()
+                .zip(&sc.spring)
+                .filter(|(_, (k, c))| *k > 0.0 || *c > 0.0)
+                .map(|(col, (k, c))| (col, h * c + h2 * k)),
+        );
         for (b, (s, body)) in st.bodies.iter().zip(&self.hand.bodies).enumerate() {
             let inertia = rigid::world_inertia(&s.rotation(), &body.inertia);
             sc.env.add_mass(b, body.mass, &inertia);
