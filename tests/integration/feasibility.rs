@@ -4,6 +4,7 @@
 use proptest::prelude::*;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rayon::prelude::*;
 use tendon_core::feasibility::{
     DirectionTable, Method, Reason, check, exact, is_feasible_exact, lp, vector_index,
 };
@@ -118,23 +119,35 @@ fn structure(a: &NormalizedMatrix) -> StructureMatrix {
     StructureMatrix::from(a)
 }
 
-/// LP paths (Algorithm 2 and Lemma 3) vs the exact table path on 2000 random normalized
-/// matrices (each LP costs tens of µs even in a debug build; 2n + 1 of them per matrix).
+/// LP paths (Algorithm 2: 2n LPs, and Lemma 3: one LP) vs the exact table path on 100000 random
+/// normalized matrices, n ≤ 5, m from n to 2n + 1 (both verdicts common). Matrix k comes from its
+/// own seeded generator, so the set is fixed while rayon spreads the LPs over the cores.
 #[test]
 fn lp_paths_agree_with_exact() {
-    let mut rng = StdRng::seed_from_u64(3);
-    let mut both = [0usize; 2];
-    for _ in 0..2000 {
-        let n = rng.random_range(1..=4);
-        let m = rng.random_range(n..=2 * n + 1);
-        let a = random_normalized(&mut rng, m, n);
-        let exact = is_feasible_exact(&a).unwrap();
-        let s = structure(&a);
-        assert_eq!(lp::is_feasible_algorithm2(&s).unwrap(), exact, "{a:?}");
-        assert_eq!(lp::is_feasible_lemma3(&s).unwrap(), exact, "{a:?}");
-        both[usize::from(exact)] += 1;
-    }
-    assert!(both[0] > 200 && both[1] > 200, "{both:?}");
+    let both = (0..100_000u64)
+        .into_par_iter()
+        .map(|k| {
+            let mut rng = StdRng::seed_from_u64(k);
+            let n = rng.random_range(1..=5);
+            let m = rng.random_range(n..=2 * n + 1);
+            let a = random_normalized(&mut rng, m, n);
+            let exact = is_feasible_exact(&a).unwrap();
+            let s = structure(&a);
+            let fail = |e| panic!("matrix {k}: {e} {a:?}");
+            assert_eq!(
+                lp::is_feasible_algorithm2(&s).unwrap_or_else(fail),
+                exact,
+                "{a:?}"
+            );
+            assert_eq!(
+                lp::is_feasible_lemma3(&s).unwrap_or_else(fail),
+                exact,
+                "{a:?}"
+            );
+            [usize::from(!exact), usize::from(exact)]
+        })
+        .reduce(|| [0, 0], |x, y| [x[0] + y[0], x[1] + y[1]]);
+    assert!(both[0] > 10_000 && both[1] > 10_000, "{both:?}");
 }
 
 proptest! {

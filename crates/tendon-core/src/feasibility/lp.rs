@@ -16,6 +16,7 @@
 use crate::conic::{ConicProblem, ConicStatus};
 use crate::error::{Result, TendonError};
 use crate::matrix::StructureMatrix;
+use nalgebra::DVector;
 
 /// A margin at or below this is treated as 0 (interior-point accuracy is about 1e-8; the margin
 /// of a feasible normalized matrix with n ≤ 6 is at least 1/32, that of eq (34) with n = 6).
@@ -47,6 +48,41 @@ pub fn numerical_rank(a: &StructureMatrix) -> usize {
         .count()
 }
 
+/// The joints whose columns of `A` are linearly independent of the earlier kept ones (pivot-free
+/// Gram-Schmidt in joint order, twice orthogonalized, norms against [`rank_tolerance`]): the
+/// equations `Aᵀx = τ` of the other joints are combinations of theirs.
+pub fn independent_joints(a: &StructureMatrix) -> Vec<usize> {
+    let (d, tol) = (a.to_dmatrix(), rank_tolerance(a));
+    let mut basis: Vec<DVector<f64>> = Vec::new();
+    let mut keep = Vec::new();
+    for i in 0..a.n() {
+        let mut v = d.column(i).into_owned();
+        for _ in 0..2 {
+            for b in &basis {
+                v -= b * b.dot(&v);
+            }
+        }
+        let norm = v.norm();
+        if norm > tol {
+            basis.push(v / norm);
+            keep.push(i);
+        }
+    }
+    keep
+}
+
+/// Whether `τ` lies in the range of `Aᵀ` (least squares by SVD; residual at most
+/// 1e-9 · max(1, ‖τ‖)).
+pub fn in_range_of_transpose(a: &StructureMatrix, tau: &[f64]) -> bool {
+    let at = a.to_dmatrix().transpose();
+    let t = DVector::from_column_slice(tau);
+    let svd = at.clone().svd(true, true);
+    match svd.solve(&t, rank_tolerance(a)) {
+        Ok(f) => (at * f - &t).norm() <= 1e-9 * t.norm().max(1.0),
+        Err(_) => false,
+    }
+}
+
 /// Whether `Aᵀf = τ` has a solution `f ≥ 0` (one LP of Algorithm 2, eqs 24-25 with τ = ±e_i).
 pub fn reachable(a: &StructureMatrix, tau: &[f64]) -> Result<bool> {
     if tau.len() != a.n() {
@@ -56,12 +92,19 @@ pub fn reachable(a: &StructureMatrix, tau: &[f64]) -> Result<bool> {
             found: tau.len(),
         });
     }
+    // An inconsistent Aᵀf = τ (τ outside the range of Aᵀ, possible only when rank A < n) is
+    // decided here: handed to clarabel with dependent equality rows, such an LP can end at the
+    // iteration cap instead of "infeasible". Consistent, the equations of the independent
+    // joints imply the others, and only those go to the LP.
+    if !in_range_of_transpose(a, tau) {
+        return Ok(false);
+    }
     let m = a.m();
     let mut lp = ConicProblem::new(m);
     lp.minimize(&vec![1.0; m]);
-    for (i, &t) in tau.iter().enumerate() {
+    for i in independent_joints(a) {
         let col: Vec<f64> = (0..m).map(|j| a.get(j, i)).collect();
-        lp.eq(&col, t);
+        lp.eq(&col, tau[i]);
     }
     for j in 0..m {
         lp.bound(j, 0.0, f64::INFINITY);
@@ -96,7 +139,7 @@ pub fn margin(a: &StructureMatrix) -> Result<Margin> {
     let mut q = vec![0.0; m + 1];
     q[m] = -1.0;
     lp.minimize(&q);
-    for i in 0..a.n() {
+    for i in independent_joints(a) {
         let mut row: Vec<f64> = (0..m).map(|j| a.get(j, i)).collect();
         row.push(0.0);
         lp.eq(&row, 0.0);
@@ -186,6 +229,26 @@ fn unit_inf(c: Vec<f64>) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Rank 3 of 4 with e_0 outside the range of Aᵀ: clarabel alone stopped at its iteration
+    /// cap on this LP (matrix 50868 of the 100000-matrix cross-check).
+    #[test]
+    fn inconsistent_unit_torques_are_unreachable() {
+        let e = [
+            1, 1, 0, 0, 0, 0, 0, 0, 0, -1, 0, 1, 0, 1, -1, 1, -1, 0, 0, -1, 1, 0, 1, -1,
+        ];
+        let rows: Vec<Vec<f64>> = e
+            .chunks(4)
+            .map(|c| c.iter().map(|&v| f64::from(v)).collect())
+            .collect();
+        let a = StructureMatrix::from_rows(&rows).unwrap();
+        assert_eq!(numerical_rank(&a), 3);
+        assert_eq!(independent_joints(&a).len(), 3);
+        assert!(!in_range_of_transpose(&a, &[1.0, 0.0, 0.0, 0.0]));
+        assert!(!reachable(&a, &[1.0, 0.0, 0.0, 0.0]).unwrap());
+        assert!(!is_feasible_algorithm2(&a).unwrap());
+        assert!(!is_feasible_lemma3(&a).unwrap());
+    }
 
     #[test]
     fn antagonistic_pair_and_single_tendon() {
