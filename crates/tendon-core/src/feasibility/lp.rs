@@ -16,7 +16,7 @@
 use crate::conic::{ConicProblem, ConicStatus};
 use crate::error::{Result, TendonError};
 use crate::matrix::StructureMatrix;
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector, Dyn, SVD};
 
 /// A margin at or below this is treated as 0 (interior-point accuracy is about 1e-8; the margin
 /// of a feasible normalized matrix with n ≤ 6 is at least 1/32, that of eq (34) with n = 6).
@@ -33,53 +33,102 @@ pub struct Margin {
 
 /// Singular values below this are zero: `max(m, n) · 1e-10 · σ_max` (at least 1e-12).
 pub fn rank_tolerance(a: &StructureMatrix) -> f64 {
-    let s = a.to_dmatrix().singular_values();
+    tolerance(a, &a.to_dmatrix().singular_values())
+}
+
+/// [`rank_tolerance`] from the singular values `s` of `a` (or of `aᵀ`).
+fn tolerance(a: &StructureMatrix, s: &DVector<f64>) -> f64 {
     let top = s.iter().copied().fold(0.0, f64::max);
     (a.m().max(a.n()) as f64 * 1e-10 * top).max(1e-12)
 }
 
 /// Numerical rank of `A` (SVD, [`rank_tolerance`]).
 pub fn numerical_rank(a: &StructureMatrix) -> usize {
-    let tol = rank_tolerance(a);
-    a.to_dmatrix()
-        .singular_values()
-        .iter()
-        .filter(|&&s| s > tol)
-        .count()
+    let s = a.to_dmatrix().singular_values();
+    let tol = tolerance(a, &s);
+    s.iter().filter(|&&v| v > tol).count()
 }
 
-/// The joints whose columns of `A` are linearly independent of the earlier kept ones (pivot-free
-/// Gram-Schmidt in joint order, twice orthogonalized, norms against [`rank_tolerance`]): the
-/// equations `Aᵀx = τ` of the other joints are combinations of theirs.
+/// The joints whose columns of `A` are linearly independent of the earlier kept ones (see
+/// [`JointEquations`]): the equations `Aᵀx = τ` of the other joints are combinations of theirs.
 pub fn independent_joints(a: &StructureMatrix) -> Vec<usize> {
-    let (d, tol) = (a.to_dmatrix(), rank_tolerance(a));
-    let mut basis: Vec<DVector<f64>> = Vec::new();
-    let mut keep = Vec::new();
-    for i in 0..a.n() {
-        let mut v = d.column(i).into_owned();
-        for _ in 0..2 {
-            for b in &basis {
-                v -= b * b.dot(&v);
+    JointEquations::new(a).joints
+}
+
+/// The equations `Aᵀf = τ` of Algorithm 2, prepared once for many τ. An inconsistent system
+/// (τ outside the range of Aᵀ, possible only when rank A < n) is decided by least squares:
+/// handed to clarabel with dependent equality rows, such an LP can end at the iteration cap
+/// instead of "infeasible". Consistent, the equations of the independent joints imply the
+/// others, and only those go to the LP.
+struct JointEquations {
+    /// Aᵀ (n × m).
+    at: DMatrix<f64>,
+    /// Its SVD, for the least-squares range test.
+    svd: SVD<f64, Dyn, Dyn>,
+    /// [`rank_tolerance`].
+    tol: f64,
+    /// Joints with independent columns of A (pivot-free Gram-Schmidt in joint order, twice
+    /// orthogonalized, norms against `tol`).
+    joints: Vec<usize>,
+}
+
+impl JointEquations {
+    fn new(a: &StructureMatrix) -> Self {
+        let at = a.to_dmatrix().transpose();
+        let svd = at.clone().svd(true, true);
+        let tol = tolerance(a, &svd.singular_values);
+        let mut basis: Vec<DVector<f64>> = Vec::new();
+        let mut joints = Vec::new();
+        for (i, row) in at.row_iter().enumerate() {
+            let mut v = row.transpose();
+            for _ in 0..2 {
+                for b in &basis {
+                    v -= b * b.dot(&v);
+                }
+            }
+            let norm = v.norm();
+            if norm > tol {
+                basis.push(v / norm);
+                joints.push(i);
             }
         }
-        let norm = v.norm();
-        if norm > tol {
-            basis.push(v / norm);
-            keep.push(i);
+        JointEquations {
+            at,
+            svd,
+            tol,
+            joints,
         }
     }
-    keep
-}
 
-/// Whether `τ` lies in the range of `Aᵀ` (least squares by SVD; residual at most
-/// 1e-9 · max(1, ‖τ‖)).
-pub fn in_range_of_transpose(a: &StructureMatrix, tau: &[f64]) -> bool {
-    let at = a.to_dmatrix().transpose();
-    let t = DVector::from_column_slice(tau);
-    let svd = at.clone().svd(true, true);
-    match svd.solve(&t, rank_tolerance(a)) {
-        Ok(f) => (at * f - &t).norm() <= 1e-9 * t.norm().max(1.0),
-        Err(_) => false,
+    /// Whether `τ` lies in the range of Aᵀ (always when rank A = n; otherwise least squares,
+    /// residual at most 1e-9 · max(1, ‖τ‖)).
+    fn consistent(&self, tau: &[f64]) -> bool {
+        if self.joints.len() == self.at.nrows() {
+            return true;
+        }
+        let t = DVector::from_column_slice(tau);
+        match self.svd.solve(&t, self.tol) {
+            Ok(f) => (&self.at * f - &t).norm() <= 1e-9 * t.norm().max(1.0),
+            Err(_) => false,
+        }
+    }
+
+    /// Whether some `f ≥ 0` has `Aᵀf = τ` (one LP of Algorithm 2).
+    fn reachable(&self, tau: &[f64]) -> Result<bool> {
+        if !self.consistent(tau) {
+            return Ok(false);
+        }
+        let m = self.at.ncols();
+        let mut lp = ConicProblem::new(m);
+        lp.minimize(&vec![1.0; m]);
+        for &i in &self.joints {
+            let row: Vec<f64> = self.at.row(i).iter().copied().collect();
+            lp.eq(&row, tau[i]);
+        }
+        for j in 0..m {
+            lp.bound(j, 0.0, f64::INFINITY);
+        }
+        Ok(lp.solve()?.status == ConicStatus::Optimal)
     }
 }
 
@@ -92,34 +141,18 @@ pub fn reachable(a: &StructureMatrix, tau: &[f64]) -> Result<bool> {
             found: tau.len(),
         });
     }
-    // An inconsistent Aᵀf = τ (τ outside the range of Aᵀ, possible only when rank A < n) is
-    // decided here: handed to clarabel with dependent equality rows, such an LP can end at the
-    // iteration cap instead of "infeasible". Consistent, the equations of the independent
-    // joints imply the others, and only those go to the LP.
-    if !in_range_of_transpose(a, tau) {
-        return Ok(false);
-    }
-    let m = a.m();
-    let mut lp = ConicProblem::new(m);
-    lp.minimize(&vec![1.0; m]);
-    for i in independent_joints(a) {
-        let col: Vec<f64> = (0..m).map(|j| a.get(j, i)).collect();
-        lp.eq(&col, tau[i]);
-    }
-    for j in 0..m {
-        lp.bound(j, 0.0, f64::INFINITY);
-    }
-    Ok(lp.solve()?.status == ConicStatus::Optimal)
+    JointEquations::new(a).reachable(tau)
 }
 
 /// The first unit torque `±e_i` (as `(joint, sign)`) that no `f ≥ 0` produces, or `None` when
 /// all 2n are reachable (Algorithm 2: then `A` is feasible by Lemma 4).
 pub fn unreachable_unit_torque(a: &StructureMatrix) -> Result<Option<(usize, f64)>> {
+    let equations = JointEquations::new(a);
     for i in 0..a.n() {
         for sign in [1.0, -1.0] {
             let mut tau = vec![0.0; a.n()];
             tau[i] = sign;
-            if !reachable(a, &tau)? {
+            if !equations.reachable(&tau)? {
                 return Ok(Some((i, sign)));
             }
         }
@@ -244,7 +277,7 @@ mod tests {
         let a = StructureMatrix::from_rows(&rows).unwrap();
         assert_eq!(numerical_rank(&a), 3);
         assert_eq!(independent_joints(&a).len(), 3);
-        assert!(!in_range_of_transpose(&a, &[1.0, 0.0, 0.0, 0.0]));
+        assert!(!JointEquations::new(&a).consistent(&[1.0, 0.0, 0.0, 0.0]));
         assert!(!reachable(&a, &[1.0, 0.0, 0.0, 0.0]).unwrap());
         assert!(!is_feasible_algorithm2(&a).unwrap());
         assert!(!is_feasible_lemma3(&a).unwrap());

@@ -12,6 +12,7 @@
 //! is about 1/6 of the dense factorization's work. The factorization runs by 6 × 6 body blocks.
 
 use crate::kernels::{dot, simd_available, with_simd};
+use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// Evaluates `$whole` with the lane count `$nrhs` as the constant `N` when it is a multiple
 /// of four up to 32 (the right-hand sides of a row then fit in registers), `$each` otherwise.
@@ -19,44 +20,18 @@ use crate::kernels::{dot, simd_available, with_simd};
 /// than one call is not always inlined into the AVX2/FMA function).
 macro_rules! lanes {
     ($nrhs:expr, |$n:ident| $whole:expr, $each:expr) => {
+        lanes!(@arms $nrhs, $n, $whole, $each; 4 8 12 16 20 24 28 32)
+    };
+    (@arms $nrhs:expr, $n:ident, $whole:expr, $each:expr; $($k:literal)*) => {
         match $nrhs {
-            4 => {
-                const $n: usize = 4;
+            $($k => {
+                const $n: usize = $k;
                 $whole
-            }
-            8 => {
-                const $n: usize = 8;
-                $whole
-            }
-            12 => {
-                const $n: usize = 12;
-                $whole
-            }
-            16 => {
-                const $n: usize = 16;
-                $whole
-            }
-            20 => {
-                const $n: usize = 20;
-                $whole
-            }
-            24 => {
-                const $n: usize = 24;
-                $whole
-            }
-            28 => {
-                const $n: usize = 28;
-                $whole
-            }
-            32 => {
-                const $n: usize = 32;
-                $whole
-            }
+            })*
             _ => $each,
         }
     };
 }
-use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// Most bodies one column of Ḡ touches.
 pub const MAX_BLOCKS: usize = 4;
