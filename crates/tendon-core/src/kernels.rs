@@ -6,30 +6,58 @@
 /// is bound by the latency of the floating-point add (one term per four cycles or so), which made
 /// the short products of the Cholesky factorization, the triangular solves and E·Δy slow.
 #[inline(always)]
-pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+pub(crate) fn dot<M: MulAdd>(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = ca
+    let tail = ca
         .remainder()
         .iter()
         .zip(cb.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
+        .fold(0.0, |s, (x, y)| M::mul_add(*x, *y, s));
     let mut acc = [0.0; 4];
     for (x, y) in ca.zip(cb) {
         for k in 0..4 {
-            acc[k] += x[k] * y[k];
+            acc[k] = M::mul_add(x[k], y[k], acc[k]);
         }
     }
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
+/// The multiply-add a·b + c of a kernel, chosen by the path it is compiled for: [`Fused`] (one
+/// fused multiply-add, one rounding) inside [`with_simd`], [`Plain`] (a product, then a sum)
+/// elsewhere, where `f64::mul_add` would be a slow library call. Rust never contracts `a * b + c`
+/// by itself, so without this the AVX2/FMA path issues two arithmetic instructions per term.
+pub(crate) trait MulAdd {
+    /// a·b + c.
+    fn mul_add(a: f64, b: f64, c: f64) -> f64;
+}
+
+/// [`MulAdd`] by the FMA instruction (only inside [`with_simd`]).
+pub(crate) struct Fused;
+
+/// [`MulAdd`] by a product and a sum.
+pub(crate) struct Plain;
+
+impl MulAdd for Fused {
+    #[inline(always)]
+    fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+        a.mul_add(b, c)
+    }
+}
+
+impl MulAdd for Plain {
+    #[inline(always)]
+    fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+        a * b + c
+    }
+}
+
 /// y += s x.
 #[inline(always)]
-pub(crate) fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
+pub(crate) fn axpy<M: MulAdd>(s: f64, x: &[f64], y: &mut [f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += s * xi;
+        *yi = M::mul_add(s, *xi, *yi);
     }
 }
 

@@ -20,7 +20,7 @@ use crate::error::{Result, TendonError};
 use crate::tension::{
     ContactSpec, ProblemLayout, Settings, TendonSpec, TensionOptimizer, TensionSolution,
 };
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DVector, Vector3};
 
 /// Rank tolerance of the internal-force basis, relative to the largest column norm.
 pub const RANK_TOLERANCE: f64 = 1e-7;
@@ -35,7 +35,8 @@ pub struct Controller {
     x: Vec<f64>,
     gx: Vec<f64>,
     fp: Vec<f64>,
-    e: DMatrix<f64>,
+    /// E (23) row by row, (s + r) × e.
+    e: Vec<f64>,
 }
 
 /// The optimizer layout of the system: one contact per connection (`[f_x, f_y, f_z, m_z]`; the
@@ -95,7 +96,7 @@ impl Controller {
             x: vec![0.0; n6 * (1 + sys.r).next_multiple_of(4)],
             gx: vec![0.0; (1 + sys.r).next_multiple_of(4)],
             fp: vec![0.0; dim],
-            e: DMatrix::zeros(dim, sys.r),
+            e: vec![0.0; dim * sys.r],
         };
         let mut sc = sys.scratch();
         sys.prepare(st, &mut sc);
@@ -103,7 +104,9 @@ impl Controller {
         // Pivoted Gram-Schmidt on the columns of the full E.
         let mut q: Vec<DVector<f64>> = Vec::new();
         let mut chosen = Vec::new();
-        let cols: Vec<DVector<f64>> = (0..sys.r).map(|j| c.e.column(j).into_owned()).collect();
+        let cols: Vec<DVector<f64>> = (0..sys.r)
+            .map(|j| DVector::from_fn(dim, |i, _| c.e[i * sys.r + j]))
+            .collect();
         let scale = cols.iter().map(|v| v.norm()).fold(0.0, f64::max);
         loop {
             let mut best = (0.0, usize::MAX, DVector::zeros(dim));
@@ -143,7 +146,7 @@ impl Controller {
         };
         c.opt = TensionOptimizer::new(&layout(sys, e), settings)?;
         c.selection = chosen;
-        c.e = DMatrix::zeros(dim, e);
+        c.e = vec![0.0; dim * e];
         Ok(c)
     }
 
@@ -171,8 +174,7 @@ impl Controller {
     /// by the envelope Cholesky of [`super::sparse`].
     fn distribute(&mut self, sys: &System, gbar: &SparseGbar, fb: &DVector<f64>) -> Result<()> {
         self.w.clear();
-        self.w
-            .add_outers(gbar.cols.iter().zip(self.kbar.iter().copied()));
+        self.w.add_outers(&gbar.cols, &self.kbar);
         if !self.w.factor() {
             return Err(TendonError::Infeasible(
                 "Ḡ K̄ Ḡᵀ is singular: the tendons and contacts cannot balance every wrench".into(),
@@ -200,12 +202,12 @@ impl Controller {
         gbar.tmul_many(&self.x, nrhs, &mut self.gx, |row, p| {
             let k = kbar[row];
             fp[row] = k * p[0];
-            for (c, v) in p[1..1 + nsel].iter().enumerate() {
-                e[(row, c)] = -k * v;
+            for (d, v) in e[row * nsel..][..nsel].iter_mut().zip(&p[1..]) {
+                *d = -k * v;
             }
         });
         for (c, &j) in self.selection.iter().enumerate() {
-            self.e[(sys.s + j, c)] += 1.0;
+            self.e[(sys.s + j) * nsel + c] += 1.0;
         }
         Ok(())
     }
@@ -231,7 +233,7 @@ impl Controller {
             spec.kv,
         );
         self.distribute(sys, gbar, &fb)?;
-        self.opt.solve(&self.fp, self.e.as_view(), true)
+        self.opt.solve_rows(&self.fp, &self.e, true)
     }
 }
 

@@ -11,7 +11,7 @@
 //! 18 × 18 block and only the six object rows reach across the fingers. On the default hand this
 //! is about 1/6 of the dense factorization's work. The factorization runs by 6 × 6 body blocks.
 
-use crate::kernels::{dot, simd_available, with_simd};
+use crate::kernels::{Fused, MulAdd, Plain, dot, simd_available, with_simd};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// Evaluates `$whole` with the lane count `$nrhs` as the constant `N` when it is a multiple
@@ -141,16 +141,20 @@ impl SparseGbar {
     ) {
         /// All columns with N lanes at once, the products in registers.
         #[inline(always)]
-        fn whole<const N: usize>(cols: &[Column], x: &[f64], f: &mut impl FnMut(usize, &[f64])) {
+        fn whole<M: MulAdd, const N: usize>(
+            cols: &[Column],
+            x: &[f64],
+            f: &mut impl FnMut(usize, &[f64]),
+        ) {
             for (a, g) in cols.iter().enumerate() {
                 let mut out = [0.0; N];
-                column_lanes::<N>(g, x, N, 0, &mut out);
+                column_lanes::<M, N>(g, x, N, 0, &mut out);
                 f(a, &out);
             }
         }
         /// Any lane count, one lane at a time into `buf`.
         #[inline(always)]
-        fn each(
+        fn each<M: MulAdd>(
             cols: &[Column],
             x: &[f64],
             nrhs: usize,
@@ -159,14 +163,14 @@ impl SparseGbar {
         ) {
             for (a, g) in cols.iter().enumerate() {
                 for c in 0..nrhs {
-                    column_lanes::<1>(g, x, nrhs, c, &mut buf[c..c + 1]);
+                    column_lanes::<M, 1>(g, x, nrhs, c, &mut buf[c..c + 1]);
                 }
                 f(a, &buf[..nrhs]);
             }
         }
         /// The lane dispatch.
         #[inline(always)]
-        fn run(
+        fn run<M: MulAdd>(
             cols: &[Column],
             x: &[f64],
             nrhs: usize,
@@ -175,17 +179,17 @@ impl SparseGbar {
         ) {
             lanes!(
                 nrhs,
-                |N| whole::<N>(cols, x, f),
-                each(cols, x, nrhs, buf, f)
+                |N| whole::<M, N>(cols, x, f),
+                each::<M>(cols, x, nrhs, buf, f)
             )
         }
         if simd_available() {
             with_simd(
                 #[inline(always)]
-                || run(&self.cols, x, nrhs, buf, &mut f),
+                || run::<Fused>(&self.cols, x, nrhs, buf, &mut f),
             );
         } else {
-            run(&self.cols, x, nrhs, buf, &mut f);
+            run::<Plain>(&self.cols, x, nrhs, buf, &mut f);
         }
     }
 
@@ -232,23 +236,36 @@ impl Envelope {
         self.n
     }
 
-    /// Zeroes the matrix.
+    /// Zeroes the matrix (every row through the end of its diagonal block, which
+    /// [`Envelope::add_outers`] fills whole).
     pub fn clear(&mut self) {
         for i in 0..self.n {
-            self.a[i * self.n + self.first[i]..=i * self.n + i].fill(0.0);
+            let end = 6 * (i / 6) + 6;
+            self.a[i * self.n + self.first[i]..i * self.n + end].fill(0.0);
         }
     }
 
-    /// Adds k g gᵀ for every pair (g, k).
-    pub fn add_outers<'a>(&mut self, terms: impl Iterator<Item = (&'a Column, f64)>) {
+    /// Adds k g gᵀ for every column g of `cols` with its weight k of `weights` (zero weights
+    /// skipped). Plain loops, no iterator adapters: their closures would be compiled outside
+    /// the AVX2/FMA function of [`with_simd`].
+    pub fn add_outers(&mut self, cols: &[Column], weights: &[f64]) {
+        /// The loop over the columns.
+        #[inline(always)]
+        fn all(n: usize, a: &mut [f64], cols: &[Column], weights: &[f64]) {
+            for (g, &k) in cols.iter().zip(weights) {
+                if k != 0.0 {
+                    add_outer(n, a, g, k);
+                }
+            }
+        }
         let (n, a) = (self.n, self.a.as_mut_slice());
         if self.simd {
             with_simd(
                 #[inline(always)]
-                || terms.for_each(|(g, k)| add_outer(n, a, g, k)),
+                || all(n, a, cols, weights),
             );
         } else {
-            terms.for_each(|(g, k)| add_outer(n, a, g, k));
+            all(n, a, cols, weights);
         }
     }
 
@@ -278,9 +295,12 @@ impl Envelope {
     pub fn factor(&mut self) -> bool {
         let (n, first, a) = (self.n, &self.first, &mut self.a);
         if self.simd {
-            with_simd(|| factor_envelope(n, first, a))
+            with_simd(
+                #[inline(always)]
+                || factor_envelope::<Fused>(n, first, a),
+            )
         } else {
-            factor_envelope(n, first, a)
+            factor_envelope::<Plain>(n, first, a)
         }
     }
 
@@ -292,35 +312,30 @@ impl Envelope {
         if self.simd {
             with_simd(
                 #[inline(always)]
-                || solve_lanes(n, first, a, x, nrhs),
+                || solve_lanes::<Fused>(n, first, a, x, nrhs),
             );
         } else {
-            solve_lanes(n, first, a, x, nrhs);
+            solve_lanes::<Plain>(n, first, a, x, nrhs);
         }
     }
 
     /// Solves A x = b in place (after [`Envelope::factor`]).
     pub fn solve(&self, x: &mut [f64]) {
-        let n = self.n;
-        for i in 0..n {
-            let fi = self.first[i];
-            let row = &self.a[i * n + fi..i * n + i];
-            let s = dot(row, &x[fi..i]);
-            x[i] = (x[i] - s) / self.a[i * n + i];
-        }
-        for i in (0..n).rev() {
-            x[i] /= self.a[i * n + i];
-            let xi = x[i];
-            let fi = self.first[i];
-            for (xk, a) in x[fi..i].iter_mut().zip(&self.a[i * n + fi..i * n + i]) {
-                *xk -= a * xi;
-            }
+        let (n, first, a) = (self.n, self.first.as_slice(), self.a.as_slice());
+        if self.simd {
+            with_simd(
+                #[inline(always)]
+                || solve_one::<Fused>(n, first, a, x),
+            );
+        } else {
+            solve_one::<Plain>(n, first, a, x);
         }
     }
 }
 
-/// Adds k g gᵀ to the lower triangle of the row-major n × n matrix `a` (an off-diagonal
-/// block in full, a diagonal block on and below its diagonal).
+/// Adds k g gᵀ to the blocks on and below the block diagonal of the row-major n × n matrix
+/// `a`, each block whole (six-wide rows keep the inner loop at a fixed length; what a
+/// diagonal block gets above its diagonal is never read).
 #[inline(always)]
 fn add_outer(n: usize, a: &mut [f64], g: &Column, k: f64) {
     for p in 0..g.len {
@@ -331,11 +346,16 @@ fn add_outer(n: usize, a: &mut [f64], g: &Column, k: f64) {
             if bq > bp {
                 continue;
             }
-            for (r, &x) in kw.iter().enumerate() {
-                let width = if bp == bq { r + 1 } else { 6 };
-                let row = &mut a[(6 * bp + r) * n + 6 * bq..][..width];
-                for (e, &y) in row.iter_mut().zip(wq) {
-                    *e += x * y;
+            let mut block = [[0.0; 6]; 6];
+            for (br, &x) in block.iter_mut().zip(&kw) {
+                for (e, &y) in br.iter_mut().zip(wq) {
+                    *e = x * y;
+                }
+            }
+            for (r, br) in block.iter().enumerate() {
+                let row = &mut a[(6 * bp + r) * n + 6 * bq..][..6];
+                for (e, &y) in row.iter_mut().zip(br) {
+                    *e += y;
                 }
             }
         }
@@ -368,23 +388,26 @@ fn store(a: &mut [f64], n: usize, bi: usize, bj: usize, m: &Block) {
     }
 }
 
-/// t −= X Yᵀ for the blocks X = (`bi`, `bk`) and Y = (`bj`, `bk`) of `a`.
+/// t −= X Yᵀ for the blocks X = (`bi`, `bk`) and Y = (`bj`, `bk`) of `a`: Yᵀ by rows, then
+/// rank-one updates t −= X[:, k] Yᵀ[k, :], each row of t a register pair over the six k.
 #[inline(always)]
-fn sub_mul_t(t: &mut Block, a: &[f64], n: usize, (bi, bj, bk): (usize, usize, usize)) {
+fn sub_mul_t<M: MulAdd>(t: &mut Block, a: &[f64], n: usize, (bi, bj, bk): (usize, usize, usize)) {
     let mut yt = [[0.0; 6]; 6];
     for c in 0..6 {
         let y = &a[(6 * bj + c) * n + 6 * bk..][..6];
-        for (k, v) in y.iter().enumerate() {
-            yt[k][c] = *v;
+        for k in 0..6 {
+            yt[k][c] = y[k];
         }
     }
     for (r, tr) in t.iter_mut().enumerate() {
         let x = &a[(6 * bi + r) * n + 6 * bk..][..6];
-        for (xk, ytk) in x.iter().zip(&yt) {
-            for (e, v) in tr.iter_mut().zip(ytk) {
-                *e -= xk * v;
+        let mut acc = *tr;
+        for k in 0..6 {
+            for c in 0..6 {
+                acc[c] = M::mul_add(-x[k], yt[k][c], acc[c]);
             }
         }
+        *tr = acc;
     }
 }
 
@@ -397,7 +420,7 @@ fn sub_mul_t(t: &mut Block, a: &[f64], n: usize, (bi, bj, bk): (usize, usize, us
 /// length six (unrolled, in registers) instead of the many short inner products of the scalar
 /// form, whose loop overhead dominated.
 #[inline(always)]
-fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
+fn factor_envelope<M: MulAdd>(n: usize, first: &[usize], a: &mut [f64]) -> bool {
     let nb = n / 6;
     let low = |b: usize| first[6 * b] / 6;
     for j in 0..nb {
@@ -405,13 +428,13 @@ fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
         let mut s = [[0.0; 6]; 6];
         load(a, n, j, j, &mut s);
         for k in lj..j {
-            sub_mul_t(&mut s, a, n, (j, j, k));
+            sub_mul_t::<M>(&mut s, a, n, (j, j, k));
         }
         let mut inv = [0.0; 6];
         for c in 0..6 {
             let mut d = s[c][c];
             for v in &s[c][..c] {
-                d -= v * v;
+                d = M::mul_add(-v, *v, d);
             }
             if !(d > 0.0 && d.is_finite()) {
                 return false;
@@ -422,7 +445,7 @@ fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
             for sr in s.iter_mut().skip(c + 1) {
                 let mut v = sr[c];
                 for (x, y) in sr[..c].iter().zip(&sc[..c]) {
-                    v -= x * y;
+                    v = M::mul_add(-x, *y, v);
                 }
                 sr[c] = v * inv[c];
             }
@@ -436,7 +459,7 @@ fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
             let mut t = [[0.0; 6]; 6];
             load(a, n, i, j, &mut t);
             for k in li.max(lj)..j {
-                sub_mul_t(&mut t, a, n, (i, j, k));
+                sub_mul_t::<M>(&mut t, a, n, (i, j, k));
             }
             // T L_JJ⁻ᵀ column by column on the columns of T (rows of its transpose):
             // col_c = (col_c − Σ_{c'<c} L_cc' col_c') / L_cc.
@@ -450,7 +473,7 @@ fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
                 for cp in 0..c {
                     let (l, prev) = (s[c][cp], tt[cp]);
                     for (e, p) in tt[c].iter_mut().zip(&prev) {
-                        *e -= l * p;
+                        *e = M::mul_add(-l, *p, *e);
                     }
                 }
                 for e in tt[c].iter_mut() {
@@ -468,18 +491,36 @@ fn factor_envelope(n: usize, first: &[usize], a: &mut [f64]) -> bool {
     true
 }
 
+/// Both substitutions of [`Envelope::solve`].
+#[inline(always)]
+fn solve_one<M: MulAdd>(n: usize, first: &[usize], a: &[f64], x: &mut [f64]) {
+    for i in 0..n {
+        let fi = first[i];
+        let s = dot::<M>(&a[i * n + fi..i * n + i], &x[fi..i]);
+        x[i] = (x[i] - s) / a[i * n + i];
+    }
+    for i in (0..n).rev() {
+        x[i] /= a[i * n + i];
+        let xi = x[i];
+        let fi = first[i];
+        for (xk, l) in x[fi..i].iter_mut().zip(&a[i * n + fi..i * n + i]) {
+            *xk = M::mul_add(-l, xi, *xk);
+        }
+    }
+}
+
 /// Both substitutions of [`Envelope::solve_many`], dispatched on the lane count.
 #[inline(always)]
-fn solve_lanes(n: usize, first: &[usize], a: &[f64], x: &mut [f64], nrhs: usize) {
+fn solve_lanes<M: MulAdd>(n: usize, first: &[usize], a: &[f64], x: &mut [f64], nrhs: usize) {
     lanes!(
         nrhs,
-        |N| forward::<N>(n, first, a, x, N, 0),
-        (0..nrhs).for_each(|c| forward::<1>(n, first, a, x, nrhs, c))
+        |N| forward::<M, N>(n, first, a, x, N, 0),
+        (0..nrhs).for_each(|c| forward::<M, 1>(n, first, a, x, nrhs, c))
     );
     lanes!(
         nrhs,
-        |N| backward::<N>(n, first, a, x, N, 0),
-        (0..nrhs).for_each(|c| backward::<1>(n, first, a, x, nrhs, c))
+        |N| backward::<M, N>(n, first, a, x, N, 0),
+        (0..nrhs).for_each(|c| backward::<M, 1>(n, first, a, x, nrhs, c))
     );
 }
 
@@ -488,7 +529,7 @@ fn solve_lanes(n: usize, first: &[usize], a: &[f64], x: &mut [f64], nrhs: usize)
 /// registers, two sets (alternate k) so that consecutive fused multiply-adds do not wait for
 /// each other.
 #[inline(always)]
-fn forward<const W: usize>(
+fn forward<M: MulAdd, const W: usize>(
     n: usize,
     first: &[usize],
     a: &[f64],
@@ -504,7 +545,7 @@ fn forward<const W: usize>(
         if let [l] = pairs.remainder() {
             let xk = &x[(i - 1) * stride + c..][..W];
             for r in 0..W {
-                s0[r] += l * xk[r];
+                s0[r] = M::mul_add(*l, xk[r], s0[r]);
             }
         }
         for (p, l) in pairs.enumerate() {
@@ -512,8 +553,8 @@ fn forward<const W: usize>(
             let x0 = &x[k * stride + c..][..W];
             let x1 = &x[(k + 1) * stride + c..][..W];
             for r in 0..W {
-                s0[r] += l[0] * x0[r];
-                s1[r] += l[1] * x1[r];
+                s0[r] = M::mul_add(l[0], x0[r], s0[r]);
+                s1[r] = M::mul_add(l[1], x1[r], s1[r]);
             }
         }
         let d = 1.0 / a[i * n + i];
@@ -527,7 +568,7 @@ fn forward<const W: usize>(
 /// is final once the rows below have been subtracted; it is then scattered into the rows
 /// above (held in registers meanwhile).
 #[inline(always)]
-fn backward<const W: usize>(
+fn backward<M: MulAdd, const W: usize>(
     n: usize,
     first: &[usize],
     a: &[f64],
@@ -545,7 +586,7 @@ fn backward<const W: usize>(
         }
         for (k, &l) in (fi..i).zip(&a[i * n + fi..i * n + i]) {
             for (t, v) in x[k * stride + c..][..W].iter_mut().zip(&xi) {
-                *t -= l * v;
+                *t = M::mul_add(-l, *v, *t);
             }
         }
     }
@@ -555,15 +596,21 @@ fn backward<const W: usize>(
 /// (two sets, even and odd coordinates, so that consecutive fused multiply-adds do not wait
 /// for each other).
 #[inline(always)]
-fn column_lanes<const W: usize>(g: &Column, x: &[f64], stride: usize, c: usize, out: &mut [f64]) {
+fn column_lanes<M: MulAdd, const W: usize>(
+    g: &Column,
+    x: &[f64],
+    stride: usize,
+    c: usize,
+    out: &mut [f64],
+) {
     let (mut s0, mut s1) = ([0.0; W], [0.0; W]);
     for (b, w) in g.body[..g.len].iter().zip(&g.wrench) {
         for e in 0..3 {
             let x0 = &x[(6 * b + 2 * e) * stride + c..][..W];
             let x1 = &x[(6 * b + 2 * e + 1) * stride + c..][..W];
             for r in 0..W {
-                s0[r] += w[2 * e] * x0[r];
-                s1[r] += w[2 * e + 1] * x1[r];
+                s0[r] = M::mul_add(w[2 * e], x0[r], s0[r]);
+                s1[r] = M::mul_add(w[2 * e + 1], x1[r], s1[r]);
             }
         }
     }
@@ -611,7 +658,7 @@ mod tests {
             let gd = g.to_dense();
             let mut dense = DMatrix::zeros(24, 24);
             for (j, c) in cols.iter().enumerate() {
-                env.add_outers(std::iter::once((c, k[j % k.len()])));
+                env.add_outers(std::slice::from_ref(c), &[k[j % k.len()]]);
                 dense += k[j % k.len()] * gd.column(j) * gd.column(j).transpose();
             }
             let jm = Matrix3::new(2.0, 0.1, 0.0, 0.1, 1.5, 0.2, 0.0, 0.2, 1.0);
@@ -681,7 +728,7 @@ mod tests {
         let mut c = Column::default();
         c.add(0, &Vector3::x(), &Vector3::zeros());
         let mut env = Envelope::for_columns(1, [&[0usize][..]]);
-        env.add_outers(std::iter::once((&c, 1.0)));
+        env.add_outers(std::slice::from_ref(&c), &[1.0]);
         assert!(!env.factor());
     }
 }

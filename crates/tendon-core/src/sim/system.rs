@@ -101,6 +101,8 @@ pub struct Scratch {
     rhs: Vec<f64>,
     f0: Vec<f64>,
     spring: Vec<(f64, f64)>,
+    /// Weight h c + h² k of every column in M + h D + h² K.
+    weight: Vec<f64>,
     lengths: Vec<f64>,
     /// Accumulated forces of the current control interval.
     pub acc: Accumulator,
@@ -158,6 +160,7 @@ impl System {
             rhs: vec![0.0; 6 * n],
             f0: vec![0.0; self.s + self.r],
             spring: vec![(0.0, 0.0); self.s + self.r],
+            weight: vec![0.0; self.s + self.r],
             lengths: vec![0.0; self.r],
             acc: Accumulator::new(self),
         }
@@ -346,19 +349,17 @@ impl System {
         // a tendon (its column along the pull) shortens at gᵀθ̇ and slackens.
         for (a, col) in sc.gbar.cols.iter().enumerate() {
             let k = sc.spring[a].0;
-            col.axpy(h * sc.f0[a], &mut sc.rhs);
-            if k > 0.0 {
-                col.axpy(-h2 * k * col.dot(&sc.vel), &mut sc.rhs);
-            }
+            let stiff = if k > 0.0 {
+                h2 * k * col.dot(&sc.vel)
+            } else {
+                0.0
+            };
+            col.axpy(h * sc.f0[a] - stiff, &mut sc.rhs);
         }
-        sc.env.add_outers(
-            sc.gbar
-                .cols
-                .iter()
-                .zip(&sc.spring)
-                .filter(|(_, (k, c))| *k > 0.0 || *c > 0.0)
-                .map(|(col, (k, c))| (col, h * c + h2 * k)),
-        );
+        for (w, (k, c)) in sc.weight.iter_mut().zip(&sc.spring) {
+            *w = h * c + h2 * k;
+        }
+        sc.env.add_outers(&sc.gbar.cols, &sc.weight);
         for (b, (s, body)) in st.bodies.iter().zip(&self.hand.bodies).enumerate() {
             let inertia = rigid::world_inertia(&s.rotation(), &body.inertia);
             sc.env.add_mass(b, body.mass, &inertia);

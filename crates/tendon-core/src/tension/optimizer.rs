@@ -17,7 +17,7 @@ use super::barrier::Barrier;
 use super::constraints::{Contact, MAX_LOCAL, Tendon};
 use super::layout::{ConstraintKind, ConstraintRef, ProblemLayout};
 use crate::error::{Result, TendonError};
-use crate::kernels::{axpy, dot, simd_available, with_simd};
+use crate::kernels::{Fused, MulAdd, Plain, axpy, dot, simd_available, with_simd};
 use crate::model::ForceDistribution;
 use nalgebra::{DMatrix, DMatrixView};
 use serde::{Deserialize, Serialize};
@@ -335,16 +335,49 @@ impl TensionOptimizer {
         warm_start: bool,
     ) -> Result<&TensionSolution> {
         let (n, e) = (self.layout.dim, self.layout.free);
-        check_len("particular solution f̄_p", n, particular.len())?;
         check_len("rows of the basis E", n, basis.nrows())?;
         check_len("columns of the basis E", e, basis.ncols())?;
+        let finite = self.load_basis(basis);
+        self.solve_loaded(particular, finite, warm_start)
+    }
+
+    /// [`TensionOptimizer::solve`] with E given row by row: `basis_rows[i * e + j]` is entry
+    /// (i, j) of E ((s + r) × e). The optimizer keeps E in this order, so the basis is copied
+    /// as one block (a controller that builds E row by row saves the transposition).
+    /// Performs no heap allocation (except to build an error on bad input).
+    pub fn solve_rows(
+        &mut self,
+        particular: &[f64],
+        basis_rows: &[f64],
+        warm_start: bool,
+    ) -> Result<&TensionSolution> {
+        let (n, e) = (self.layout.dim, self.layout.free);
+        check_len(
+            "entries of the basis E (rows × columns)",
+            n * e,
+            basis_rows.len(),
+        )?;
+        self.et.as_mut_slice().copy_from_slice(basis_rows);
+        // Not `all` (it stops early, so it does not vectorize): a third of a warm solve.
+        let finite = basis_rows.iter().fold(true, |a, v| a & v.is_finite());
+        self.solve_loaded(particular, finite, warm_start)
+    }
+
+    /// The solve once E is in `et` (`finite`: whether all its entries are).
+    fn solve_loaded(
+        &mut self,
+        particular: &[f64],
+        finite: bool,
+        warm_start: bool,
+    ) -> Result<&TensionSolution> {
+        check_len("particular solution f̄_p", self.layout.dim, particular.len())?;
         if let Some(i) = particular.iter().position(|v| !v.is_finite()) {
             return Err(TendonError::InvalidArgument(format!(
                 "particular solution entry {i} is not finite ({})",
                 particular[i]
             )));
         }
-        if !self.load_basis(basis) {
+        if !finite {
             return Err(TendonError::InvalidArgument(
                 "the basis E has a non-finite entry".into(),
             ));
@@ -430,7 +463,7 @@ impl TensionOptimizer {
             }
             let row = &et[i * e..(i + 1) * e];
             // grad = −EᵀW(c − f̄_p), so that the back solve gives y.
-            axpy(
+            axpy::<Plain>(
                 -w * (self.center[i] - self.particular[i]),
                 row,
                 &mut self.grad,
@@ -512,7 +545,7 @@ impl TensionOptimizer {
             self.factor();
         }
         self.back_solve();
-        let mut decrement = -dot(&self.grad, &self.step);
+        let mut decrement = -dot::<Plain>(&self.grad, &self.step);
         loop {
             if decrement.is_finite() && self.small(decrement, cost) {
                 converged = true;
@@ -560,7 +593,7 @@ impl TensionOptimizer {
                 _ => self.assemble(false),
             };
             self.back_solve();
-            let estimate = -dot(&self.grad, &self.step);
+            let estimate = -dot::<Plain>(&self.grad, &self.step);
             if estimate.is_finite()
                 && (self.small(estimate, cost) || (t == 1.0 && estimate <= 0.1 * decrement))
             {
@@ -580,7 +613,7 @@ impl TensionOptimizer {
         let cost = self.assemble(true);
         self.factor();
         self.back_solve();
-        (cost, -dot(&self.grad, &self.step))
+        (cost, -dot::<Plain>(&self.grad, &self.step))
     }
 
     /// grad = Eᵀ gfull.
@@ -716,7 +749,7 @@ impl TensionOptimizer {
             let rows: [&[f64]; MAX_LOCAL] =
                 std::array::from_fn(|a| &et[c.rows[a] * e..(c.rows[a] + 1) * e]);
             for a in 0..nc {
-                axpy(g[a], rows[a], &mut self.grad);
+                axpy::<Plain>(g[a], rows[a], &mut self.grad);
             }
             if !hessian {
                 continue;
@@ -727,7 +760,7 @@ impl TensionOptimizer {
                 out.fill(0.0);
                 for (&s, row_a) in hb.iter().zip(&rows).take(nc) {
                     if s != 0.0 {
-                        axpy(s, row_a, out);
+                        axpy::<Plain>(s, row_a, out);
                     }
                 }
                 term_rows[r] = row_b;
@@ -739,7 +772,7 @@ impl TensionOptimizer {
             let (v, d1, d2) = t.cost(fbar[t.row], &self.barrier);
             total += v;
             let row = &et[t.row * e..(t.row + 1) * e];
-            axpy(d1, row, &mut self.grad);
+            axpy::<Plain>(d1, row, &mut self.grad);
             if hessian {
                 for (c, x) in terms[r * e..(r + 1) * e].iter_mut().zip(row) {
                     *c = d2 * x;
@@ -769,9 +802,12 @@ impl TensionOptimizer {
         loop {
             let l = self.chol.as_mut_slice();
             let ok = if self.simd {
-                with_simd(|| cholesky_lower(h, l, e, shift))
+                with_simd(
+                    #[inline(always)]
+                    || cholesky_lower::<Fused>(h, l, e, shift),
+                )
             } else {
-                cholesky_lower(h, l, e, shift)
+                cholesky_lower::<Plain>(h, l, e, shift)
             };
             if ok {
                 break;
@@ -795,9 +831,12 @@ impl TensionOptimizer {
         }
         let x = &mut self.step;
         if self.simd {
-            with_simd(|| cholesky_solve(l, e, x));
+            with_simd(
+                #[inline(always)]
+                || cholesky_solve::<Fused>(l, e, x),
+            );
         } else {
-            cholesky_solve(l, e, x);
+            cholesky_solve::<Plain>(l, e, x);
         }
     }
 
@@ -927,10 +966,10 @@ fn check_len(what: &str, expected: usize, found: usize) -> Result<()> {
 /// in the pipeline instead of forming one chain as a row-by-row order would. False when the
 /// matrix is not numerically positive definite.
 #[inline(always)]
-fn cholesky_lower(a: &[f64], l: &mut [f64], n: usize, shift: f64) -> bool {
+fn cholesky_lower<M: MulAdd>(a: &[f64], l: &mut [f64], n: usize, shift: f64) -> bool {
     for j in 0..n {
         let rj = &l[j * n..j * n + j];
-        let s = a[j * n + j] - dot(rj, rj) + shift;
+        let s = a[j * n + j] - dot::<M>(rj, rj) + shift;
         if !(s > 0.0 && s.is_finite()) {
             return false;
         }
@@ -938,7 +977,7 @@ fn cholesky_lower(a: &[f64], l: &mut [f64], n: usize, shift: f64) -> bool {
         l[j * n + j] = d;
         for i in j + 1..n {
             let (top, bottom) = l.split_at_mut(i * n);
-            let s = a[j * n + i] - dot(&bottom[..j], &top[j * n..j * n + j]);
+            let s = a[j * n + i] - dot::<M>(&bottom[..j], &top[j * n..j * n + j]);
             bottom[j] = s / d;
         }
     }
@@ -948,16 +987,16 @@ fn cholesky_lower(a: &[f64], l: &mut [f64], n: usize, shift: f64) -> bool {
 /// Solves L Lᵀ x = b in place (`x` holds b on entry): L z = b forward, Lᵀ x = z backward; L
 /// row-major as written by [`cholesky_lower`], `l[i*n + k]` = L[i][k].
 #[inline(always)]
-fn cholesky_solve(l: &[f64], n: usize, x: &mut [f64]) {
+fn cholesky_solve<M: MulAdd>(l: &[f64], n: usize, x: &mut [f64]) {
     for i in 0..n {
-        let s = x[i] - dot(&l[i * n..i * n + i], &x[..i]);
+        let s = x[i] - dot::<M>(&l[i * n..i * n + i], &x[..i]);
         x[i] = s / l[i * n + i];
     }
     for i in (0..n).rev() {
         let xi = x[i] / l[i * n + i];
         x[i] = xi;
         for (z, lik) in x[..i].iter_mut().zip(&l[i * n..i * n + i]) {
-            *z -= lik * xi;
+            *z = M::mul_add(-lik, xi, *z);
         }
     }
 }
@@ -970,9 +1009,12 @@ fn cholesky_solve(l: &[f64], n: usize, x: &mut [f64]) {
 /// construction) the same code is compiled for those instructions.
 fn gram_lower(h: &mut [f64], e: usize, et: &[f64], rows: &[usize], terms: &[f64], simd: bool) {
     if simd {
-        with_simd(|| gram_lower_impl::<true>(h, e, et, rows, terms));
+        with_simd(
+            #[inline(always)]
+            || gram_lower_impl::<Fused>(h, e, et, rows, terms),
+        );
     } else {
-        gram_lower_impl::<false>(h, e, et, rows, terms);
+        gram_lower_impl::<Plain>(h, e, et, rows, terms);
     }
 }
 
@@ -980,34 +1022,40 @@ fn gram_lower(h: &mut [f64], e: usize, et: &[f64], rows: &[usize], terms: &[f64]
 /// `et[i*e..(i+1)*e]`); the `simd` path as in [`gram_lower`].
 fn mul_e(et: &[f64], e: usize, v: &[f64], base: Option<&[f64]>, out: &mut [f64], simd: bool) {
     #[inline(always)]
-    fn kernel(et: &[f64], e: usize, v: &[f64], base: Option<&[f64]>, out: &mut [f64]) {
+    fn kernel<M: MulAdd>(et: &[f64], e: usize, v: &[f64], base: Option<&[f64]>, out: &mut [f64]) {
         for (i, o) in out.iter_mut().enumerate() {
-            let x = dot(&et[i * e..(i + 1) * e], v);
+            let x = dot::<M>(&et[i * e..(i + 1) * e], v);
             *o = base.map_or(x, |b| b[i] + x);
         }
     }
     if simd {
-        with_simd(|| kernel(et, e, v, base, out));
+        with_simd(
+            #[inline(always)]
+            || kernel::<Fused>(et, e, v, base, out),
+        );
     } else {
-        kernel(et, e, v, base, out);
+        kernel::<Plain>(et, e, v, base, out);
     }
 }
 
 /// `out = Eᵀ g` (rows with g_i = 0 skipped), E given as `et` as in [`mul_e`].
 fn mul_et(et: &[f64], e: usize, g: &[f64], out: &mut [f64], simd: bool) {
     #[inline(always)]
-    fn kernel(et: &[f64], e: usize, g: &[f64], out: &mut [f64]) {
+    fn kernel<M: MulAdd>(et: &[f64], e: usize, g: &[f64], out: &mut [f64]) {
         out.fill(0.0);
         for (i, &gi) in g.iter().enumerate() {
             if gi != 0.0 {
-                axpy(gi, &et[i * e..(i + 1) * e], out);
+                axpy::<M>(gi, &et[i * e..(i + 1) * e], out);
             }
         }
     }
     if simd {
-        with_simd(|| kernel(et, e, g, out));
+        with_simd(
+            #[inline(always)]
+            || kernel::<Fused>(et, e, g, out),
+        );
     } else {
-        kernel(et, e, g, out);
+        kernel::<Plain>(et, e, g, out);
     }
 }
 
@@ -1015,13 +1063,7 @@ fn mul_et(et: &[f64], e: usize, g: &[f64], out: &mut [f64], simd: bool) {
 const TILE: usize = 16;
 
 #[inline(always)]
-fn gram_lower_impl<const FMA: bool>(
-    h: &mut [f64],
-    e: usize,
-    et: &[f64],
-    rows: &[usize],
-    terms: &[f64],
-) {
+fn gram_lower_impl<M: MulAdd>(h: &mut [f64], e: usize, et: &[f64], rows: &[usize], terms: &[f64]) {
     for j in 0..e {
         // From the row j rounded down to a multiple of four: whole vectors from an aligned
         // start (the Cholesky reads only i ≥ j).
@@ -1029,15 +1071,15 @@ fn gram_lower_impl<const FMA: bool>(
         while c0 < e {
             let len = (e - c0).min(TILE);
             match len {
-                16 => gram_tile::<16, FMA>(h, e, et, rows, terms, j, c0),
-                12 => gram_tile::<12, FMA>(h, e, et, rows, terms, j, c0),
-                8 => gram_tile::<8, FMA>(h, e, et, rows, terms, j, c0),
-                4 => gram_tile::<4, FMA>(h, e, et, rows, terms, j, c0),
+                16 => gram_tile::<16, M>(h, e, et, rows, terms, j, c0),
+                12 => gram_tile::<12, M>(h, e, et, rows, terms, j, c0),
+                8 => gram_tile::<8, M>(h, e, et, rows, terms, j, c0),
+                4 => gram_tile::<4, M>(h, e, et, rows, terms, j, c0),
                 _ => {
                     for i in c0..e {
                         let mut acc = 0.0;
                         for (r, &row) in rows.iter().enumerate() {
-                            acc = fma::<FMA>(et[row * e + i], terms[r * e + j], acc);
+                            acc = M::mul_add(et[row * e + i], terms[r * e + j], acc);
                         }
                         h[j * e + i] = acc;
                     }
@@ -1050,7 +1092,7 @@ fn gram_lower_impl<const FMA: bool>(
 
 /// Entries c0..c0+L of column j of H (see [`gram_lower`]).
 #[inline(always)]
-fn gram_tile<const L: usize, const FMA: bool>(
+fn gram_tile<const L: usize, M: MulAdd>(
     h: &mut [f64],
     e: usize,
     et: &[f64],
@@ -1064,16 +1106,10 @@ fn gram_tile<const L: usize, const FMA: bool>(
         let b = terms[r * e + j];
         let a: &[f64; L] = et[row * e + c0..row * e + c0 + L].try_into().unwrap();
         for k in 0..L {
-            acc[k] = fma::<FMA>(a[k], b, acc[k]);
+            acc[k] = M::mul_add(a[k], b, acc[k]);
         }
     }
     h[j * e + c0..j * e + c0 + L].copy_from_slice(&acc);
-}
-
-/// `a·b + c`, fused when `FMA` (only in code compiled for FMA: elsewhere `mul_add` is a call).
-#[inline(always)]
-fn fma<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
-    if FMA { a.mul_add(b, c) } else { c + a * b }
 }
 
 #[cfg(test)]
