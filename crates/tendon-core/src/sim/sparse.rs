@@ -675,9 +675,21 @@ mod tests {
                     prop_assert!((env.get(i, j) - dense[(i, j)]).abs() < 1e-12);
                 }
             }
+            // The path without fused multiply-adds, for comparison below.
+            let mut plain = env.clone();
+            plain.simd = false;
             prop_assert!(env.factor());
+            prop_assert!(plain.factor());
             let mut x = b.clone();
             env.solve(&mut x);
+            let mut xp = b.clone();
+            plain.solve(&mut xp);
+            let mut manyp: Vec<f64> = (0..24).flat_map(|i| [b[i], 1.0, -b[i], 2.0]).collect();
+            plain.solve_many(&mut manyp, 4);
+            for i in 0..24 {
+                prop_assert!((xp[i] - x[i]).abs() <= 1e-9 * (1.0 + x[i].abs()));
+                prop_assert!((manyp[4 * i] - x[i]).abs() <= 1e-9 * (1.0 + x[i].abs()));
+            }
             let r = &dense * DMatrix::from_column_slice(24, 1, &x)
                 - DMatrix::from_column_slice(24, 1, &b);
             prop_assert!(r.amax() < 1e-9, "{}", r.amax());

@@ -248,3 +248,41 @@ fn cold_start_saves_newton_steps_and_finds_the_same_minimizer() {
         "cold start took {central} Newton steps, y = 0 took {zero}"
     );
 }
+
+#[test]
+fn row_major_basis_and_both_kernel_paths_agree() {
+    for seed in 0..10u64 {
+        let (layout, p, basis) = instance(&Shape::hand(), seed);
+        let (n, e) = (layout.dim, layout.free);
+        let mut by_cols = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+        let reference = by_cols.solve(&p, basis.as_view(), false).unwrap().clone();
+        // The same E row by row.
+        let rows: Vec<f64> = (0..n)
+            .flat_map(|i| (0..e).map(move |j| (i, j)))
+            .map(|(i, j)| basis[(i, j)])
+            .collect();
+        let mut by_rows = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+        let r = by_rows.solve_rows(&p, &rows, false).unwrap();
+        assert_eq!(r.fbar, reference.fbar, "seed {seed}: solve_rows differs");
+        // The kernels with products and sums instead of fused multiply-adds: the same
+        // minimizer to rounding.
+        let mut plain = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+        plain.simd = false;
+        let q = plain.solve(&p, basis.as_view(), false).unwrap();
+        assert_eq!(q.status, reference.status);
+        let scale = reference.fbar.iter().fold(1.0f64, |a, v| a.max(v.abs()));
+        for (a, b) in q.fbar.iter().zip(&reference.fbar) {
+            assert!((a - b).abs() <= 1e-7 * scale, "seed {seed}: {a} vs {b}");
+        }
+    }
+    let (layout, p, _) = instance(&Shape::hand(), 0);
+    let mut opt = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+    let short = vec![0.0; layout.dim * layout.free - 1];
+    assert!(matches!(
+        opt.solve_rows(&p, &short, false),
+        Err(TendonError::Dimension { .. })
+    ));
+    let mut nan = vec![0.0; layout.dim * layout.free];
+    nan[3] = f64::NAN;
+    assert!(opt.solve_rows(&p, &nan, false).is_err());
+}
