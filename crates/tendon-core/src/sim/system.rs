@@ -103,6 +103,8 @@ pub struct Scratch {
     spring: Vec<(f64, f64)>,
     /// Weight h c + h² k of every column in M + h D + h² K.
     weight: Vec<f64>,
+    /// Extension rate gᵀθ̇ of every spring at the start of the step.
+    rate: Vec<f64>,
     lengths: Vec<f64>,
     /// Accumulated forces of the current control interval.
     pub acc: Accumulator,
@@ -161,6 +163,7 @@ impl System {
             f0: vec![0.0; self.s + self.r],
             spring: vec![(0.0, 0.0); self.s + self.r],
             weight: vec![0.0; self.s + self.r],
+            rate: vec![0.0; self.s + self.r],
             lengths: vec![0.0; self.r],
             acc: Accumulator::new(self),
         }
@@ -349,12 +352,8 @@ impl System {
         // a tendon (its column along the pull) shortens at gᵀθ̇ and slackens.
         for (a, col) in sc.gbar.cols.iter().enumerate() {
             let k = sc.spring[a].0;
-            let stiff = if k > 0.0 {
-                h2 * k * col.dot(&sc.vel)
-            } else {
-                0.0
-            };
-            col.axpy(h * sc.f0[a] - stiff, &mut sc.rhs);
+            sc.rate[a] = col.dot(&sc.vel);
+            col.axpy(h * sc.f0[a] - h2 * k * sc.rate[a], &mut sc.rhs);
         }
         for (w, (k, c)) in sc.weight.iter_mut().zip(&sc.spring) {
             *w = h * c + h2 * k;
@@ -379,7 +378,7 @@ impl System {
         for (a, col) in sc.gbar.cols.iter().enumerate() {
             let (k, c) = sc.spring[a];
             let dv = col.dot(&sc.rhs);
-            let v1 = col.dot(&sc.vel) + dv;
+            let v1 = sc.rate[a] + dv;
             sc.f0[a] -= h * k * v1 + c * dv;
         }
         for (ci, (c, g)) in self.hand.connections.iter().zip(&sc.geoms).enumerate() {

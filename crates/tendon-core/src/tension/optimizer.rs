@@ -1021,11 +1021,37 @@ fn gram_lower(h: &mut [f64], e: usize, et: &[f64], rows: &[usize], terms: &[f64]
 /// `out = base + E v` (or `E v` without `base`), E given as `et` = Eᵀ (row i of E at
 /// `et[i*e..(i+1)*e]`); the `simd` path as in [`gram_lower`].
 fn mul_e(et: &[f64], e: usize, v: &[f64], base: Option<&[f64]>, out: &mut [f64], simd: bool) {
+    /// Four rows at a time: per chunk of four columns, one register of partial sums per row
+    /// (the loop over the rows of a single dot product vectorizes poorly).
     #[inline(always)]
     fn kernel<M: MulAdd>(et: &[f64], e: usize, v: &[f64], base: Option<&[f64]>, out: &mut [f64]) {
-        for (i, o) in out.iter_mut().enumerate() {
-            let x = dot::<M>(&et[i * e..(i + 1) * e], v);
-            *o = base.map_or(x, |b| b[i] + x);
+        let n = out.len();
+        let whole = e & !3;
+        let mut i = 0;
+        while i + 4 <= n {
+            let rows: [&[f64]; 4] = std::array::from_fn(|r| &et[(i + r) * e..(i + r + 1) * e]);
+            let mut acc = [[0.0; 4]; 4];
+            for c in (0..whole).step_by(4) {
+                let vc: &[f64; 4] = v[c..c + 4].try_into().unwrap();
+                for (a, row) in acc.iter_mut().zip(&rows) {
+                    let x: &[f64; 4] = row[c..c + 4].try_into().unwrap();
+                    for k in 0..4 {
+                        a[k] = M::mul_add(x[k], vc[k], a[k]);
+                    }
+                }
+            }
+            for (r, (a, row)) in acc.iter().zip(&rows).enumerate() {
+                let mut x = (a[0] + a[1]) + (a[2] + a[3]);
+                for c in whole..e {
+                    x = M::mul_add(row[c], v[c], x);
+                }
+                out[i + r] = base.map_or(x, |b| b[i + r] + x);
+            }
+            i += 4;
+        }
+        for (r, o) in out.iter_mut().enumerate().skip(i) {
+            let x = dot::<M>(&et[r * e..(r + 1) * e], v);
+            *o = base.map_or(x, |b| b[r] + x);
         }
     }
     if simd {
