@@ -13,11 +13,13 @@
 //! - [`rigid`], [`contact`], [`tendons`], [`system`]: bodies, penalty contacts, tendon routes,
 //!   the assembled Ḡ, K̄ and the dynamics step;
 //! - [`trajectory`], [`reference`], [`control`]: the ellipse, (33), and (34)-(36);
+//!   [`blocktri`]: the block-tridiagonal Cholesky that (33) solves with;
 //! - [`run`]: the loop and its summary; [`log`]: the MCAP file; [`plot`]: SVG figures.
 //!
 //! Coordinates: the twist of every body is that of its barycentric frame expressed in the palm
 //! frame {P} (θ̇_j = (v_j, ω_j)), its wrench the force and the moment about the barycentre in
 //! {P}; the paper's body-frame components differ by the adjoint of the body pose only.
+pub mod blocktri;
 pub mod contact;
 pub mod control;
 pub mod hand;

@@ -14,7 +14,8 @@
 //! - the self-motion: the three flexion axes and the pad's rolling axis about the finger's
 //!   lateral direction are parallel (a planar four-bar), so each finger keeps one motion that
 //!   moves no contact: the 17 kept rows leave the 18 finger velocities a null space. The
-//!   least-norm solution Aᵀ (A Aᵀ)⁻¹ b (Cholesky of A Aᵀ) has no component along it, and a
+//!   least-norm solution Aᵀ (A Aᵀ)⁻¹ b (Cholesky of A Aᵀ, block tridiagonal by connection:
+//!   [`super::blocktri`]) has no component along it, and a
 //!   posture task ([`POSTURE_GAIN`]) steers along it towards the initial posture.
 //!
 //! The reference is integrated at the control rate with a closed-loop correction (−λ times the
@@ -23,13 +24,15 @@
 //! reaches a singular posture (dependent kept rows, [`SINGULAR_RATIO`]) makes the build return
 //! an error naming the finger and the time.
 
+use super::blocktri::BlockTridiagonal;
 use super::contact;
 use super::hand::ConnectionKind;
 use super::rigid::{self, BodyState, rotation_vector};
 use super::system::System;
 use super::trajectory::Ellipse;
 use crate::error::{Result, TendonError};
-use nalgebra::{Isometry3, Matrix3, SMatrix, SVector, Translation3, Vector3};
+use crate::kernels::{simd_available, with_simd};
+use nalgebra::{Isometry3, Matrix3, Translation3, Vector3};
 
 /// A finger's kept constraint rows count as dependent (a singular posture) when the smallest
 /// pivot of the Cholesky factor of A Aᵀ falls below this fraction of the largest (the ratio of
@@ -70,6 +73,66 @@ fn residual(kind: ConnectionKind, g: &contact::ContactGeom, out: &mut Vec<f64>) 
     }
 }
 
+/// Phalanges of a finger; its connections (saddle, two joints, pad) are one more, connection
+/// j between phalanges j − 1 and j (the palm before the first, the object after the last).
+const PHALANGES: usize = 3;
+
+/// Connections of a finger: the blocks of A_f and of A Aᵀ.
+const CONNS: usize = PHALANGES + 1;
+
+/// Most kept rows of one connection (a line contact).
+const ROWS: usize = 5;
+
+/// The rows of one connection in A_f M^(-1/2): its 6-vector on phalanx j − 1 (`[0]`) and on
+/// phalanx j (`[1]`), zero where it does not touch the phalanx.
+type ConnRows = [[[f64; 6]; ROWS]; 2];
+
+/// The constant factors of the kinetic-energy weighting of one phalanx.
+struct Weights {
+    /// m^(-1/2).
+    inv_sqrt_mass: f64,
+    /// m^(1/2).
+    sqrt_mass: f64,
+    /// I^(-1/2) along the body axes (principal).
+    inv_sqrt_inertia: Vector3<f64>,
+    /// I^(1/2) along the body axes (principal).
+    sqrt_inertia: Vector3<f64>,
+    /// Transpose of the initial rotation (the posture task's target).
+    rot0_t: Matrix3<f64>,
+}
+
+/// `rot diag(d) rotᵀ`: a principal-axis diagonal in {P}.
+fn conjugate(rot: &Matrix3<f64>, d: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::from_fn(|i, k| rot[(i, k)] * d[k]) * rot.transpose()
+}
+
+fn dot(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Adds `a bᵀ` to `out` (the lower triangle only when `lower`), rows of a and b 6-vectors.
+fn add_products(
+    out: &mut [[f64; ROWS]; ROWS],
+    a: &[[f64; 6]; ROWS],
+    b: &[[f64; 6]; ROWS],
+    lower: bool,
+) {
+    for (r, (o, ar)) in out.iter_mut().zip(a).enumerate() {
+        for (c, (v, bc)) in o.iter_mut().zip(b).enumerate() {
+            if !lower || c <= r {
+                *v += dot(ar, bc);
+            }
+        }
+    }
+}
+
+/// Runs `f` by [`with_simd`] (compiled for AVX2 and FMA, no fused products: the same
+/// rounding) when `simd`, else as it is.
+#[inline(always)]
+fn simd_if<R>(simd: bool, f: impl FnOnce() -> R) -> R {
+    if simd { with_simd(f) } else { f() }
+}
+
 /// Integrates (33) for `steps` control periods of length `dt` along the trajectory.
 pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Reference> {
     let hand = &sys.hand;
@@ -84,6 +147,25 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
     let mut states = Vec::with_capacity(steps + 1);
     let mut max_residual: f64 = 0.0;
     let mut residuals = Vec::with_capacity(steps + 1);
+    let weights: Vec<Weights> = (0..3 * nf)
+        .map(|j| {
+            let body = &hand.bodies[j];
+            Weights {
+                inv_sqrt_mass: 1.0 / body.mass.sqrt(),
+                sqrt_mass: body.mass.sqrt(),
+                inv_sqrt_inertia: body.inertia.map(|v| 1.0 / v.sqrt()),
+                sqrt_inertia: body.inertia.map(f64::sqrt),
+                rot0_t: hand.initial[j]
+                    .rotation
+                    .to_rotation_matrix()
+                    .matrix()
+                    .transpose(),
+            }
+        })
+        .collect();
+    // A Aᵀ of a finger, reused: every block in use is overwritten at every finger-step.
+    let mut aat = BlockTridiagonal::<CONNS, ROWS>::default();
+    let simd = simd_available();
     for k in 0..=steps {
         let mut step_residual: f64 = 0.0;
         let s = traj.sample(k as f64 * dt);
@@ -100,7 +182,6 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                 sys.offsets[4 * f],
                 sys.offsets[4 * f + 3] + hand.connections[4 * f + 3].kind.components(),
             );
-            let m = c1 - c0;
             res.clear();
             for c in conns {
                 residual(hand.connections[c].kind, &geoms[c], &mut res);
@@ -108,51 +189,92 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
             max_residual = res.iter().fold(max_residual, |a, r| a.max(r.abs()));
             step_residual = res.iter().fold(step_residual, |a, r| a.max(r.abs()));
             debug_assert_eq!(
-                m,
+                c1 - c0,
                 KEPT + 1,
                 "a finger has 4 + 5 + 5 + 4 constrained directions"
             );
-            // The pad is the finger's last connection and its spin its last component: leaving
-            // that row out lets the pad twist, so A_f keeps KEPT rows.
-            let mut a = SMatrix::<f64, KEPT, 18>::zeros();
-            let mut rhs = SVector::<f64, KEPT>::zeros();
-            // Columns [lo, hi) of row i: the phalanges its connection touches (a joint two
-            // neighbours, the saddle and the pad one).
-            let (mut lo, mut hi) = ([18usize; KEPT], [0usize; KEPT]);
-            for row in 0..KEPT {
-                let col = &g.cols[c0 + row];
-                let mut ao = 0.0;
-                for (&b, w) in col.body[..col.len].iter().zip(&col.wrench) {
-                    if b == obj {
-                        ao = w[0] * s.v.x + w[1] * s.v.y + w[2] * s.v.z;
-                    } else {
-                        let l = 6 * (b - 3 * f);
-                        (lo[row], hi[row]) = (lo[row].min(l), hi[row].max(l + 6));
-                        for (e, v) in w.iter().enumerate() {
-                            a[(row, l + e)] = *v;
-                        }
-                    }
-                }
-                rhs[row] = -ao - lambda * res[row];
+            // Kinetic-energy weighting M^(-1/2) of each phalanx: m^(-1/2) (linear) and
+            // I_w^(-1/2) (angular, world inertia). Posture task in the null space (the
+            // self-motion): z −= λ_n (I − A⁺A) w with w = M^(1/2) e, e the pose error from
+            // t = 0 — a gradient step towards the initial posture that moves no contact.
+            let mut scales = [(0.0, Matrix3::zeros()); PHALANGES];
+            let mut w = [[0.0; 6]; PHALANGES];
+            for (b, (scale, wb)) in scales.iter_mut().zip(&mut w).enumerate() {
+                let j = PHALANGES * f + b;
+                let (c, body) = (&weights[j], &st.bodies[j]);
+                let rot = body.rotation();
+                let ep = (body.position() - hand.initial[j].translation.vector) * c.sqrt_mass;
+                let er = rotation_vector(&(rot * c.rot0_t));
+                let er = rot * c.sqrt_inertia.component_mul(&rot.tr_mul(&er));
+                wb[..3].copy_from_slice(ep.as_slice());
+                wb[3..].copy_from_slice(er.as_slice());
+                *scale = (c.inv_sqrt_mass, conjugate(&rot, &c.inv_sqrt_inertia));
             }
-            // Kinetic-energy weighting: A M^(-1/2), the columns of each phalanx scaled by
-            // m^(-1/2) (linear) and I_w^(-1/2) (angular, world inertia).
-            let mut scales = [(0.0, Matrix3::zeros()); 3];
-            for (b, scale) in scales.iter_mut().enumerate() {
-                let body = &hand.bodies[3 * f + b];
-                let rot = st.bodies[3 * f + b].rotation();
-                let s_lin = 1.0 / body.mass.sqrt();
-                let mut lin = a.fixed_view_mut::<KEPT, 3>(0, 6 * b);
-                lin *= s_lin;
-                let inv_sqrt = rot
-                    * Matrix3::from_diagonal(&body.inertia.map(|v| 1.0 / v.sqrt()))
-                    * rot.transpose();
-                let block = a.fixed_view::<KEPT, 3>(0, 6 * b + 3) * inv_sqrt;
-                a.fixed_view_mut::<KEPT, 3>(0, 6 * b + 3).copy_from(&block);
-                *scale = (s_lin, inv_sqrt);
+            // A_f by connection (block j: its rows on phalanges j − 1 and j), A_f being block
+            // bidiagonal. The pad is the finger's last connection and its spin its last
+            // component: leaving that row out lets the pad twist, so A_f keeps KEPT rows.
+            // Right-hand sides of the two solves: b (the object's motion and the closed-loop
+            // correction) and A w.
+            let mut a: [ConnRows; CONNS] = [[[[0.0; 6]; ROWS]; 2]; CONNS];
+            let mut touches = [[false; 2]; CONNS];
+            let mut rhs = [[[0.0; 2]; ROWS]; CONNS];
+            for (j, (aj, (tj, xj))) in a
+                .iter_mut()
+                .zip(touches.iter_mut().zip(&mut rhs))
+                .enumerate()
+            {
+                let start = sys.offsets[4 * f + j] - c0;
+                let n = hand.connections[4 * f + j]
+                    .kind
+                    .components()
+                    .min(KEPT - start);
+                debug_assert!(n <= ROWS, "connection {j} of finger {f} keeps {n} rows");
+                aat.size[j] = n;
+                for (r, xr) in xj.iter_mut().enumerate().take(n) {
+                    let col = &g.cols[c0 + start + r];
+                    let mut ao = 0.0;
+                    for (&b, v) in col.body[..col.len].iter().zip(&col.wrench) {
+                        if b == obj {
+                            ao = v[0] * s.v.x + v[1] * s.v.y + v[2] * s.v.z;
+                            continue;
+                        }
+                        let p = b - PHALANGES * f;
+                        debug_assert!(
+                            p < PHALANGES && p + 1 >= j && p <= j,
+                            "connection {j} of finger {f} moves body {b}"
+                        );
+                        let side = p + 1 - j;
+                        let (sl, ref ia) = scales[p];
+                        let ang = ia.tr_mul(&Vector3::new(v[3], v[4], v[5]));
+                        let out = &mut aj[side][r];
+                        for e in 0..3 {
+                            out[e] = v[e] * sl;
+                            out[3 + e] = ang[e];
+                        }
+                        tj[side] = true;
+                    }
+                    let aw: f64 = (0..2)
+                        .filter(|&side| tj[side])
+                        .map(|side| dot(&aj[side][r], &w[j + side - 1]))
+                        .sum();
+                    *xr = [-ao - lambda * res[start + r], aw];
+                }
             }
             // The kept rows are independent away from singular postures, so the least-norm
-            // solution is z = Aᵀ (A Aᵀ)⁻¹ b.
+            // solution is z = Aᵀ (A Aᵀ)⁻¹ b. A Aᵀ is block tridiagonal: D_j the products of
+            // connection j's rows, E_j those with connection j − 1 over their shared phalanx.
+            for j in 0..CONNS {
+                aat.diag[j] = [[0.0; ROWS]; ROWS];
+                for side in 0..2 {
+                    if touches[j][side] {
+                        add_products(&mut aat.diag[j], &a[j][side], &a[j][side], true);
+                    }
+                }
+                aat.sub[j] = [[0.0; ROWS]; ROWS];
+                if j > 0 && touches[j][0] && touches[j - 1][1] {
+                    add_products(&mut aat.sub[j], &a[j][0], &a[j - 1][1], false);
+                }
+            }
             let singular = || {
                 TendonError::Infeasible(format!(
                     "finger {}: the differential inverse kinematics (33) is singular at t = {:.3} s (the finger reached a singular posture)",
@@ -160,57 +282,31 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                     k as f64 * dt
                 ))
             };
-            // A Aᵀ over the overlapping supports only (block tridiagonal).
-            let mut aat = SMatrix::<f64, KEPT, KEPT>::zeros();
-            for i in 0..KEPT {
-                for j in 0..=i {
-                    let v: f64 = (lo[i].max(lo[j])..hi[i].min(hi[j]))
-                        .map(|c| a[(i, c)] * a[(j, c)])
-                        .sum();
-                    aat[(i, j)] = v;
-                    aat[(j, i)] = v;
-                }
-            }
-            let chol = aat.cholesky().ok_or_else(singular)?;
-            let diag = chol.l_dirty().diagonal();
-            if diag.min().is_nan() || diag.min() <= SINGULAR_RATIO * diag.max() {
+            let (min, max) = simd_if(simd, || aat.factor()).ok_or_else(singular)?;
+            if min <= SINGULAR_RATIO * max {
                 return Err(singular());
             }
-
-            // Posture task in the null space (the self-motion): z −= λ_n (I − A⁺A) w with
-            // w = M^(1/2) e, e the pose error from t = 0 — a gradient step towards the initial
-            // posture that moves no contact.
-            let mut w = SVector::<f64, 18>::zeros();
-            for b in 0..3 {
-                let j = 3 * f + b;
-                let (body, s0) = (&hand.bodies[j], &hand.initial[j]);
-                let rot = st.bodies[j].rotation();
-                let ep = (st.bodies[j].position() - s0.translation.vector) * body.mass.sqrt();
-                let er =
-                    rotation_vector(&(rot * s0.rotation.to_rotation_matrix().matrix().transpose()));
-                let sq =
-                    rot * Matrix3::from_diagonal(&body.inertia.map(f64::sqrt)) * rot.transpose();
-                w.fixed_rows_mut::<3>(6 * b).copy_from(&ep);
-                w.fixed_rows_mut::<3>(6 * b + 3).copy_from(&(sq * er));
-            }
-            // Both solves at once: (A Aᵀ)⁻¹ [b, A w].
-            let mut both = SMatrix::<f64, KEPT, 2>::from_columns(&[rhs, a * w]);
-            chol.solve_mut(&mut both);
-            let sol = a.transpose() * both;
-            let z = sol.column(0) - POSTURE_GAIN * (w - sol.column(1));
-            let mut x = SVector::<f64, 18>::zeros();
-            for b in 0..3 {
-                let (sl, ref ia) = scales[b];
-                for a in 0..3 {
-                    x[6 * b + a] = sl * z[6 * b + a];
+            // Both solves at once: y = (A Aᵀ)⁻¹ [b, A w], then z = Aᵀ y₀ − λ_n (w − Aᵀ y₁).
+            simd_if(simd, || aat.solve(&mut rhs));
+            let mut sol = [[[0.0; 2]; 6]; PHALANGES];
+            for (j, (aj, yj)) in a.iter().zip(&rhs).enumerate() {
+                for side in (0..2).filter(|&side| touches[j][side]) {
+                    let sp = &mut sol[j + side - 1];
+                    for (ar, y) in aj[side].iter().zip(yj) {
+                        for (s, v) in sp.iter_mut().zip(ar) {
+                            s[0] += v * y[0];
+                            s[1] += v * y[1];
+                        }
+                    }
                 }
-                let w = ia * Vector3::new(z[6 * b + 3], z[6 * b + 4], z[6 * b + 5]);
-                x.fixed_rows_mut::<3>(6 * b + 3).copy_from(&w);
             }
-            for b in 0..3 {
-                let body = &mut st.bodies[3 * f + b];
-                body.v = Vector3::new(x[6 * b], x[6 * b + 1], x[6 * b + 2]);
-                body.w = Vector3::new(x[6 * b + 3], x[6 * b + 4], x[6 * b + 5]);
+            // Back from the weighted coordinates: θ̇_f = M^(-1/2) z.
+            for (b, ((sl, ia), (sp, wb))) in scales.iter().zip(sol.iter().zip(&w)).enumerate() {
+                let z: [f64; 6] =
+                    std::array::from_fn(|e| sp[e][0] - POSTURE_GAIN * (wb[e] - sp[e][1]));
+                let body = &mut st.bodies[PHALANGES * f + b];
+                body.v = Vector3::new(sl * z[0], sl * z[1], sl * z[2]);
+                body.w = ia * Vector3::new(z[3], z[4], z[5]);
             }
         }
         states.push(st.bodies.clone());
