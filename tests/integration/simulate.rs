@@ -141,6 +141,15 @@ fn bad_hand_files_are_rejected() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("finger.count"), "{err}");
+    let text = sim::DEFAULT_HAND.replace("tolerance = 1e-10", "tolerance = -1e-10");
+    let err = sim::HandSpec::from_toml(&text, "hand.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("control.tolerance"), "{err}");
+    // Absent, the optimizer tolerance takes its documented default.
+    let text = sim::DEFAULT_HAND.replace("tolerance = 1e-10", "");
+    let spec = sim::HandSpec::from_toml(&text, "hand.toml").unwrap();
+    assert_eq!(spec.control.tolerance, 1e-10);
     let err = sim::simulate(
         &Hand::default_hand(),
         &SimOptions {

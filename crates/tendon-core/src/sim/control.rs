@@ -142,6 +142,7 @@ impl Controller {
         let settings = Settings {
             max_iterations: sys.hand.spec.control.max_iterations,
             smoothing: 1e-4,
+            tolerance: sys.hand.spec.control.tolerance,
             ..Settings::default()
         };
         c.opt = TensionOptimizer::new(&layout(sys, e), settings)?;

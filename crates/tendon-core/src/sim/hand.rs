@@ -173,6 +173,17 @@ pub struct ControlParams {
     pub kappa: f64,
     /// Newton iteration cap per control step.
     pub max_iterations: usize,
+    /// Stopping test of the tension optimizer, λ²/2 ≤ tolerance · V (Newton decrement against
+    /// the cost (30)); 1e-10 when absent. The library default 1e-12 solves each step to about
+    /// 1e-9 N for about 0.7 more Newton iterations per step; the default hand's run agrees with
+    /// it to about 1e-7 relative.
+    #[serde(default = "default_tolerance")]
+    pub tolerance: f64,
+}
+
+/// [`ControlParams::tolerance`] when the file does not set it.
+fn default_tolerance() -> f64 {
+    1e-10
 }
 
 /// The reference: the object barycentre on an ellipse in the vertical x-z plane of the palm,
@@ -415,6 +426,7 @@ impl HandSpec {
                 c.substeps
             ));
         }
+        pos("control.tolerance", c.tolerance)?;
         if c.max_iterations == 0 {
             return Err("control.max_iterations must be at least 1".into());
         }
