@@ -246,26 +246,35 @@ impl Envelope {
     }
 
     /// Adds k g gᵀ for every column g of `cols` with its weight k of `weights` (zero weights
-    /// skipped). Plain loops, no iterator adapters: their closures would be compiled outside
-    /// the AVX2/FMA function of [`with_simd`].
+    /// skipped). Consecutive columns touching the same bodies (the components of one
+    /// connection) are summed block by block in registers before one pass over the matrix.
+    /// Plain loops, no iterator adapters: their closures would be compiled outside the AVX2/FMA
+    /// function of [`with_simd`].
     pub fn add_outers(&mut self, cols: &[Column], weights: &[f64]) {
-        /// The loop over the columns.
+        /// The runs of columns with one body set.
         #[inline(always)]
-        fn all(n: usize, a: &mut [f64], cols: &[Column], weights: &[f64]) {
-            for (g, &k) in cols.iter().zip(weights) {
-                if k != 0.0 {
-                    add_outer(n, a, g, k);
+        fn all<M: MulAdd>(n: usize, a: &mut [f64], cols: &[Column], weights: &[f64]) {
+            let len = cols.len().min(weights.len());
+            let mut start = 0;
+            while start < len {
+                let g0 = &cols[start];
+                let bodies = &g0.body[..g0.len];
+                let mut end = start + 1;
+                while end < len && cols[end].body[..cols[end].len] == *bodies {
+                    end += 1;
                 }
+                add_outer_run::<M>(n, a, &cols[start..end], &weights[start..end]);
+                start = end;
             }
         }
         let (n, a) = (self.n, self.a.as_mut_slice());
         if self.simd {
             with_simd(
                 #[inline(always)]
-                || all(n, a, cols, weights),
+                || all::<Fused>(n, a, cols, weights),
             );
         } else {
-            all(n, a, cols, weights);
+            all::<Plain>(n, a, cols, weights);
         }
     }
 
@@ -333,23 +342,31 @@ impl Envelope {
     }
 }
 
-/// Adds k g gᵀ to the blocks on and below the block diagonal of the row-major n × n matrix
-/// `a`, each block whole (six-wide rows keep the inner loop at a fixed length; what a
-/// diagonal block gets above its diagonal is never read).
+/// Adds Σ k g gᵀ over a run of columns touching the same bodies in the same order to the
+/// blocks on and below the block diagonal of the row-major n × n matrix `a`: each block is
+/// summed over the run in registers, then added whole (six-wide rows keep the inner loops at a
+/// fixed length; what a diagonal block gets above its diagonal is never read).
 #[inline(always)]
-fn add_outer(n: usize, a: &mut [f64], g: &Column, k: f64) {
-    for p in 0..g.len {
-        let bp = g.body[p];
-        let kw: [f64; 6] = std::array::from_fn(|r| k * g.wrench[p][r]);
-        for q in 0..g.len {
-            let (bq, wq) = (g.body[q], &g.wrench[q]);
+fn add_outer_run<M: MulAdd>(n: usize, a: &mut [f64], run: &[Column], weights: &[f64]) {
+    let g0 = &run[0];
+    for p in 0..g0.len {
+        let bp = g0.body[p];
+        for q in 0..g0.len {
+            let bq = g0.body[q];
             if bq > bp {
                 continue;
             }
             let mut block = [[0.0; 6]; 6];
-            for (br, &x) in block.iter_mut().zip(&kw) {
-                for (e, &y) in br.iter_mut().zip(wq) {
-                    *e = x * y;
+            for (g, &k) in run.iter().zip(weights) {
+                if k == 0.0 {
+                    continue;
+                }
+                let (wp, wq) = (&g.wrench[p], &g.wrench[q]);
+                for (br, &x) in block.iter_mut().zip(wp) {
+                    let kx = k * x;
+                    for (e, &y) in br.iter_mut().zip(wq) {
+                        *e = M::mul_add(kx, y, *e);
+                    }
                 }
             }
             for (r, br) in block.iter().enumerate() {
