@@ -678,6 +678,30 @@ mod tests {
                 env.add_outers(std::slice::from_ref(c), &[k[j % k.len()]]);
                 dense += k[j % k.len()] * gd.column(j) * gd.column(j).transpose();
             }
+            // All columns at once, ordered so that columns with one body set form runs (summed
+            // in registers), some weights zero: the same matrix.
+            let mut order: Vec<usize> = (0..cols.len()).collect();
+            order.sort_by_key(|&j| sets[j].clone());
+            let run_cols: Vec<Column> = order.iter().map(|&j| cols[j]).collect();
+            let mut run_w: Vec<f64> = order.iter().map(|&j| k[j % k.len()]).collect();
+            let mut runs = Envelope::for_columns(4, sets.iter().map(|s| s.as_slice()));
+            runs.add_outers(&run_cols, &run_w);
+            run_w.iter_mut().step_by(3).for_each(|w| *w = 0.0);
+            let mut skipped = runs.clone();
+            skipped.clear();
+            skipped.add_outers(&run_cols, &run_w);
+            for i in 0..24 {
+                for j in 0..=i {
+                    prop_assert!((runs.get(i, j) - dense[(i, j)]).abs() < 1e-12);
+                    let mut d = dense[(i, j)];
+                    for (&col, w) in order.iter().zip(&run_w) {
+                        if *w == 0.0 {
+                            d -= k[col % k.len()] * gd[(i, col)] * gd[(j, col)];
+                        }
+                    }
+                    prop_assert!((skipped.get(i, j) - d).abs() < 1e-11);
+                }
+            }
             let jm = Matrix3::new(2.0, 0.1, 0.0, 0.1, 1.5, 0.2, 0.0, 0.2, 1.0);
             for body in 0..4 {
                 env.add_mass(body, 1.0, &jm);
