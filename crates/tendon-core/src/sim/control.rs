@@ -35,8 +35,6 @@ pub struct Controller {
     x: Vec<f64>,
     gx: Vec<f64>,
     fp: Vec<f64>,
-    /// E (23) row by row, (s + r) × e.
-    e: Vec<f64>,
 }
 
 /// The optimizer layout of the system: one contact per connection (`[f_x, f_y, f_z, m_z]`; the
@@ -88,15 +86,15 @@ impl Controller {
     /// Builds the controller at the state `st` (decides the rank e of the internal forces).
     pub fn new(sys: &System, st: &State) -> Result<Self> {
         let (n6, dim) = (6 * sys.bodies(), sys.s + sys.r);
+        // First with every tendon's column (e = r): E is built in the optimizer's buffer.
         let mut c = Controller {
-            opt: TensionOptimizer::new(&layout(sys, 1), Settings::default())?,
+            opt: TensionOptimizer::new(&layout(sys, sys.r), Settings::default())?,
             kbar: sys.kbar(),
             selection: (0..sys.r).collect(),
             w: sys.envelope(),
             x: vec![0.0; n6 * (1 + sys.r).next_multiple_of(4)],
             gx: vec![0.0; (1 + sys.r).next_multiple_of(4)],
             fp: vec![0.0; dim],
-            e: vec![0.0; dim * sys.r],
         };
         let mut sc = sys.scratch();
         sys.prepare(st, &mut sc);
@@ -104,8 +102,9 @@ impl Controller {
         // Pivoted Gram-Schmidt on the columns of the full E.
         let mut q: Vec<DVector<f64>> = Vec::new();
         let mut chosen = Vec::new();
+        let full = c.opt.basis_rows_mut();
         let cols: Vec<DVector<f64>> = (0..sys.r)
-            .map(|j| DVector::from_fn(dim, |i, _| c.e[i * sys.r + j]))
+            .map(|j| DVector::from_fn(dim, |i, _| full[i * sys.r + j]))
             .collect();
         let scale = cols.iter().map(|v| v.norm()).fold(0.0, f64::max);
         loop {
@@ -147,7 +146,6 @@ impl Controller {
         };
         c.opt = TensionOptimizer::new(&layout(sys, e), settings)?;
         c.selection = chosen;
-        c.e = vec![0.0; dim * e];
         Ok(c)
     }
 
@@ -199,7 +197,8 @@ impl Controller {
         }
         self.w.solve_many(&mut self.x, nrhs);
         // f̄_p = K̄ Ḡᵀ X₀ (21) and E = S − K̄ Ḡᵀ X_sel (23).
-        let (fp, e, kbar) = (&mut self.fp, &mut self.e, &self.kbar);
+        let (fp, kbar) = (&mut self.fp, &self.kbar);
+        let e = self.opt.basis_rows_mut();
         gbar.tmul_many(&self.x, nrhs, &mut self.gx, |row, p| {
             let k = kbar[row];
             fp[row] = k * p[0];
@@ -207,8 +206,9 @@ impl Controller {
                 *d = -k * v;
             }
         });
+        let e = self.opt.basis_rows_mut();
         for (c, &j) in self.selection.iter().enumerate() {
-            self.e[(sys.s + j) * nsel + c] += 1.0;
+            e[(sys.s + j) * nsel + c] += 1.0;
         }
         Ok(())
     }
@@ -234,7 +234,7 @@ impl Controller {
             spec.kv,
         );
         self.distribute(sys, gbar, &fb)?;
-        self.opt.solve_rows(&self.fp, &self.e, true)
+        self.opt.solve_in_place(&self.fp, true)
     }
 }
 

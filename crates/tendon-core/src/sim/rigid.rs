@@ -49,9 +49,26 @@ impl BodyState {
     }
 }
 
+/// Below this sin²θ (θ < 1e-3 rad) [`rotation_vector`] takes the series; its first
+/// neglected term is 5/112 sin⁶θ ≈ 5e-20 relative.
+const SMALL_ANGLE_SIN2: f64 = 1e-6;
+
 /// Rotation vector (axis · angle, angle in [0, π]) of a rotation matrix; robust near the
-/// identity, where it tends to the vector of the skew-symmetric part.
+/// identity, where it tends to the vector of the skew-symmetric part. Small angles (the
+/// contact misalignments and tracking errors of every step) take the series
+/// θ/sin θ = 1 + sin²θ/6 + 3 sin⁴θ/40 on u = ½ vee(R − Rᵀ) = sin θ · axis, without the
+/// quaternion and the arctangent.
 pub fn rotation_vector(m: &Matrix3<f64>) -> Vector3<f64> {
+    let u = 0.5
+        * Vector3::new(
+            m[(2, 1)] - m[(1, 2)],
+            m[(0, 2)] - m[(2, 0)],
+            m[(1, 0)] - m[(0, 1)],
+        );
+    let s2 = u.norm_squared();
+    if s2 < SMALL_ANGLE_SIN2 && m.trace() > 1.0 {
+        return u * (1.0 + s2 / 6.0 + 0.075 * s2 * s2);
+    }
     let q = UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(*m));
     let (w, v) = (q.w, q.imag());
     let s = v.norm();
@@ -90,6 +107,29 @@ mod tests {
                 .to_rotation_matrix()
                 .matrix();
             assert!((rotation_vector(&m) - v).norm() < 1e-12, "{v:?}");
+        }
+    }
+
+    /// The quaternion form of the rotation vector, the reference of the small-angle series.
+    fn by_quaternion(m: &Matrix3<f64>) -> Vector3<f64> {
+        UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(*m))
+            .scaled_axis()
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn rotation_vector_agrees_with_the_quaternion_form(
+            axis in proptest::array::uniform3(-1.0f64..1.0),
+            log_angle in -12.0f64..0.49,
+        ) {
+            let a = Vector3::from(axis);
+            proptest::prop_assume!(a.norm() > 1e-3);
+            // Angles from 1e-12 to 3.1 rad, both sides of the series threshold.
+            let v = a.normalize() * 10f64.powf(log_angle);
+            let m = *UnitQuaternion::from_scaled_axis(v).to_rotation_matrix().matrix();
+            let (r, q) = (rotation_vector(&m), by_quaternion(&m));
+            proptest::prop_assert!((r - q).norm() <= 1e-15 + 1e-12 * q.norm(), "{:?} vs {:?}", r, q);
+            proptest::prop_assert!((r - v).norm() <= 1e-15 + 1e-9 * v.norm());
         }
     }
 

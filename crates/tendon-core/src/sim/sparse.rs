@@ -258,9 +258,8 @@ impl Envelope {
             let mut start = 0;
             while start < len {
                 let g0 = &cols[start];
-                let bodies = &g0.body[..g0.len];
                 let mut end = start + 1;
-                while end < len && cols[end].body[..cols[end].len] == *bodies {
+                while end < len && same_bodies(&cols[end], g0) {
                     end += 1;
                 }
                 add_outer_run::<M>(n, a, &cols[start..end], &weights[start..end]);
@@ -340,6 +339,13 @@ impl Envelope {
             solve_one::<Plain>(n, first, a, x);
         }
     }
+}
+
+/// Whether two columns touch the same bodies in the same order (element by element: a slice
+/// comparison is a call to `memcmp`).
+#[inline(always)]
+fn same_bodies(a: &Column, b: &Column) -> bool {
+    a.len == b.len && (0..a.len).all(|i| a.body[i] == b.body[i])
 }
 
 /// Adds Σ k g gᵀ over a run of columns touching the same bodies in the same order to the

@@ -358,8 +358,25 @@ impl TensionOptimizer {
             basis_rows.len(),
         )?;
         self.et.as_mut_slice().copy_from_slice(basis_rows);
-        // Not `all` (it stops early, so it does not vectorize): a third of a warm solve.
-        let finite = basis_rows.iter().fold(true, |a, v| a & v.is_finite());
+        self.solve_in_place(particular, warm_start)
+    }
+
+    /// The optimizer's own buffer for E row by row (entry (i, j) at `i * e + j`, (s + r) × e):
+    /// a controller that builds E row by row writes it here and calls
+    /// [`TensionOptimizer::solve_in_place`], saving the copy of [`TensionOptimizer::solve_rows`].
+    pub fn basis_rows_mut(&mut self) -> &mut [f64] {
+        self.et.as_mut_slice()
+    }
+
+    /// [`TensionOptimizer::solve_rows`] with E already written to
+    /// [`TensionOptimizer::basis_rows_mut`]. Performs no heap allocation (except to build an
+    /// error on bad input).
+    pub fn solve_in_place(
+        &mut self,
+        particular: &[f64],
+        warm_start: bool,
+    ) -> Result<&TensionSolution> {
+        let finite = all_finite(self.et.as_slice());
         self.solve_loaded(particular, finite, warm_start)
     }
 
@@ -945,6 +962,12 @@ fn central_target(layout: &ProblemLayout) -> (Vec<f64>, Vec<f64>) {
         w[spec.index] = 1.0 / (ht * ht);
     }
     (c, w)
+}
+
+/// Whether every entry is finite. Not `Iterator::all` (it stops early, so it does not
+/// vectorize; it cost a third of a warm solve on E).
+fn all_finite(v: &[f64]) -> bool {
+    v.iter().fold(true, |a, x| a & x.is_finite())
 }
 
 fn check_len(what: &str, expected: usize, found: usize) -> Result<()> {

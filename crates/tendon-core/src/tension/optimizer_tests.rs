@@ -264,6 +264,14 @@ fn row_major_basis_and_both_kernel_paths_agree() {
         let mut by_rows = TensionOptimizer::new(&layout, Settings::default()).unwrap();
         let r = by_rows.solve_rows(&p, &rows, false).unwrap();
         assert_eq!(r.fbar, reference.fbar, "seed {seed}: solve_rows differs");
+        // Written into the optimizer's own buffer.
+        let mut in_place = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+        in_place.basis_rows_mut().copy_from_slice(&rows);
+        let r = in_place.solve_in_place(&p, false).unwrap();
+        assert_eq!(
+            r.fbar, reference.fbar,
+            "seed {seed}: solve_in_place differs"
+        );
         // The kernels with products and sums instead of fused multiply-adds: the same
         // minimizer to rounding.
         let mut plain = TensionOptimizer::new(&layout, Settings::default()).unwrap();
@@ -285,4 +293,6 @@ fn row_major_basis_and_both_kernel_paths_agree() {
     let mut nan = vec![0.0; layout.dim * layout.free];
     nan[3] = f64::NAN;
     assert!(opt.solve_rows(&p, &nan, false).is_err());
+    opt.basis_rows_mut()[5] = f64::INFINITY;
+    assert!(opt.solve_in_place(&p, false).is_err());
 }
