@@ -36,6 +36,13 @@ fn default_run_meets_the_acceptance_checks() {
     // Tracking after the first 0.5 s.
     assert!(s.tracking_rms_m < 1e-3, "RMS {} m", s.tracking_rms_m);
     assert_eq!(s.infeasible_steps, 0);
+    assert_eq!(s.converged_steps, 3000);
+    // The extrapolated warm start: most steps start at a minimizer to tolerance.
+    assert!(
+        s.iterations_mean < 1.0,
+        "{} Newton steps per step",
+        s.iterations_mean
+    );
     // Every commanded tension at least t_min, every commanded constraint held, no NaN.
     for r in &res.records {
         assert!(

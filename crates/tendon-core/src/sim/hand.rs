@@ -174,9 +174,9 @@ pub struct ControlParams {
     /// Newton iteration cap per control step.
     pub max_iterations: usize,
     /// Stopping test of the tension optimizer, λ²/2 ≤ tolerance · V (Newton decrement against
-    /// the cost (30)); 1e-10 when absent. The library default 1e-12 solves each step to about
-    /// 1e-9 N for about 0.7 more Newton iterations per step; the default hand's run agrees with
-    /// it to about 1e-7 relative.
+    /// the cost (30)); 1e-10 when absent. The library default 1e-12 takes 1.01 Newton steps
+    /// per control step on the default hand instead of 0.69; the run agrees with it to about
+    /// 1e-7 relative.
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
 }
