@@ -249,13 +249,12 @@ impl Controller {
         // Warm start on the line through the last two minimizers, y_k + (y_k − y_(k−1)): E
         // and f̄_p move smoothly from step to step.
         let y = &self.opt.solution().y;
-        if self.solves >= 2 {
-            for ((s, &a), &b) in self.y_start.iter_mut().zip(y).zip(&self.y_prev) {
-                *s = 2.0 * a - b;
-            }
+        let extrapolate = self.solves >= 2;
+        for ((s, &a), p) in self.y_start.iter_mut().zip(y).zip(&mut self.y_prev) {
+            *s = 2.0 * a - *p;
+            *p = a;
         }
-        self.y_prev.copy_from_slice(y);
-        if self.solves >= 2 {
+        if extrapolate {
             self.opt.set_warm_start(&self.y_start)?;
         }
         self.solves += 1;

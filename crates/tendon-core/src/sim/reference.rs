@@ -27,7 +27,7 @@
 use super::blocktri::BlockTridiagonal;
 use super::contact;
 use super::hand::ConnectionKind;
-use super::rigid::{self, BodyState, rotation_vector};
+use super::rigid::{self, BodyState, rotation_vector, world_inertia};
 use super::system::System;
 use super::trajectory::Ellipse;
 use crate::error::{Result, TendonError};
@@ -101,12 +101,9 @@ struct Weights {
     rot0_t: Matrix3<f64>,
 }
 
-/// `rot diag(d) rotᵀ`: a principal-axis diagonal in {P}.
-fn conjugate(rot: &Matrix3<f64>, d: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::from_fn(|i, k| rot[(i, k)] * d[k]) * rot.transpose()
-}
-
-fn dot(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+/// aᵀb of two 6-vectors (one row of A_f on one phalanx; a plain sum, which the compiler
+/// unrolls: `kernels::dot`'s four partial sums cost more at this length).
+fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
@@ -120,7 +117,7 @@ fn add_products(
     for (r, (o, ar)) in out.iter_mut().zip(a).enumerate() {
         for (c, (v, bc)) in o.iter_mut().zip(b).enumerate() {
             if !lower || c <= r {
-                *v += dot(ar, bc);
+                *v += dot6(ar, bc);
             }
         }
     }
@@ -208,7 +205,7 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                 let er = rot * c.sqrt_inertia.component_mul(&rot.tr_mul(&er));
                 wb[..3].copy_from_slice(ep.as_slice());
                 wb[3..].copy_from_slice(er.as_slice());
-                *scale = (c.inv_sqrt_mass, conjugate(&rot, &c.inv_sqrt_inertia));
+                *scale = (c.inv_sqrt_mass, world_inertia(&rot, &c.inv_sqrt_inertia));
             }
             // A_f by connection (block j: its rows on phalanges j − 1 and j), A_f being block
             // bidiagonal. The pad is the finger's last connection and its spin its last
@@ -255,7 +252,7 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                     }
                     let aw: f64 = (0..2)
                         .filter(|&side| tj[side])
-                        .map(|side| dot(&aj[side][r], &w[j + side - 1]))
+                        .map(|side| dot6(&aj[side][r], &w[j + side - 1]))
                         .sum();
                     *xr = [-ao - lambda * res[start + r], aw];
                 }

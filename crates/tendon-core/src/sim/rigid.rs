@@ -81,7 +81,7 @@ pub fn rotation_vector(m: &Matrix3<f64>) -> Vector3<f64> {
 
 /// World inertia `R I_B Rᵀ` of a body with principal inertia `principal` along its axes.
 pub fn world_inertia(rot: &Matrix3<f64>, principal: &Vector3<f64>) -> Matrix3<f64> {
-    rot * Matrix3::from_diagonal(principal) * rot.transpose()
+    Matrix3::from_fn(|i, k| rot[(i, k)] * principal[k]) * rot.transpose()
 }
 
 /// Moves the pose by the twist over `h`: `p ← p + h v`, `R ← exp(h ω) R`.

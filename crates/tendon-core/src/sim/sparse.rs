@@ -514,7 +514,9 @@ fn factor_envelope<M: MulAdd>(n: usize, first: &[usize], a: &mut [f64]) -> bool 
     true
 }
 
-/// Both substitutions of [`Envelope::solve`].
+/// Both substitutions of [`Envelope::solve`], for one right-hand side: the gather form with
+/// [`crate::kernels::dot`]'s four partial sums (half the cost of the one-lane
+/// [`forward`]/[`backward`] of [`Envelope::solve_many`]).
 #[inline(always)]
 fn solve_one<M: MulAdd>(n: usize, first: &[usize], a: &[f64], x: &mut [f64]) {
     for i in 0..n {
