@@ -6,11 +6,11 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use tendon_core::sim::control::Controller;
-use tendon_core::sim::reference::{self, Reference};
-use tendon_core::sim::system::System;
-use tendon_core::sim::trajectory::Ellipse;
-use tendon_core::sim::{Hand, SimOptions, simulate};
+use tendon_sim::control::Controller;
+use tendon_sim::reference::{self, Reference};
+use tendon_sim::system::System;
+use tendon_sim::trajectory::Ellipse;
+use tendon_sim::{Hand, SimOptions, simulate};
 
 fn bench(c: &mut Criterion) {
     let hand = Hand::default_hand();

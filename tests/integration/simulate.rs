@@ -4,7 +4,7 @@
 
 use mcap::MessageStream;
 use std::collections::BTreeMap;
-use tendon_core::sim::{self, Hand, LogOptions, SimOptions};
+use tendon_sim::{self as sim, Hand, LogOptions, SimOptions};
 
 fn run(duration: f64, preload: f64) -> sim::SimResult {
     let opts = SimOptions {

@@ -1,12 +1,12 @@
-//! Small dense kernels shared by the real-time solvers (the tension optimizer and the
-//! simulation's envelope Cholesky): inner products with independent partial sums, and a switch
+//! Small dense kernels shared by the real-time solvers (the tension optimizer here and the
+//! envelope Cholesky of `tendon-sim`): inner products with independent partial sums, and a switch
 //! that runs a closure compiled for AVX2 and FMA when the CPU has them.
 
 /// Σ aᵢbᵢ over the shorter length, with four independent partial sums: a single running sum
 /// is bound by the latency of the floating-point add (one term per four cycles or so), which made
 /// the short products of the Cholesky factorization, the triangular solves and E·Δy slow.
 #[inline(always)]
-pub(crate) fn dot<M: MulAdd>(a: &[f64], b: &[f64]) -> f64 {
+pub fn dot<M: MulAdd>(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
@@ -28,16 +28,16 @@ pub(crate) fn dot<M: MulAdd>(a: &[f64], b: &[f64]) -> f64 {
 /// fused multiply-add, one rounding) inside [`with_simd`], [`Plain`] (a product, then a sum)
 /// elsewhere, where `f64::mul_add` would be a slow library call. Rust never contracts `a * b + c`
 /// by itself, so without this the AVX2/FMA path issues two arithmetic instructions per term.
-pub(crate) trait MulAdd {
+pub trait MulAdd {
     /// a·b + c.
     fn mul_add(a: f64, b: f64, c: f64) -> f64;
 }
 
 /// [`MulAdd`] by the FMA instruction (only inside [`with_simd`]).
-pub(crate) struct Fused;
+pub struct Fused;
 
 /// [`MulAdd`] by a product and a sum.
-pub(crate) struct Plain;
+pub struct Plain;
 
 impl MulAdd for Fused {
     #[inline(always)]
@@ -55,20 +55,23 @@ impl MulAdd for Plain {
 
 /// y += s x.
 #[inline(always)]
-pub(crate) fn axpy<M: MulAdd>(s: f64, x: &[f64], y: &mut [f64]) {
+pub fn axpy<M: MulAdd>(s: f64, x: &[f64], y: &mut [f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {
         *yi = M::mul_add(s, *xi, *yi);
     }
 }
 
-/// Runs `f` compiled for AVX2 and FMA (x86_64; the caller has checked [`simd_available`]; elsewhere `f` itself):
-/// `f` and the `#[inline(always)]` kernels it calls are inlined into a function with those
-/// target features.
+/// Runs `f` compiled for AVX2 and FMA when the CPU has them ([`simd_available`]; callers check
+/// it first to pick their [`MulAdd`]), else `f` itself: `f` and the `#[inline(always)]` kernels
+/// it calls are inlined into a function with those target features.
 #[inline(always)]
-pub(crate) fn with_simd<R>(f: impl FnOnce() -> R) -> R {
+pub fn with_simd<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
     {
-        // SAFETY: called only when `simd` is set, i.e. the CPU reports AVX2 and FMA.
+        if !simd_available() {
+            return f();
+        }
+        // SAFETY: the CPU reports AVX2 and FMA (checked just above).
         unsafe { avx2_fma(f) }
     }
     #[cfg(not(target_arch = "x86_64"))]
@@ -82,7 +85,8 @@ unsafe fn avx2_fma<R>(f: impl FnOnce() -> R) -> R {
 }
 
 /// Whether the CPU supports AVX2 and FMA (the [`with_simd`] path).
-pub(crate) fn simd_available() -> bool {
+#[inline]
+pub fn simd_available() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")

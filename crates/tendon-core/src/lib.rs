@@ -3,8 +3,8 @@
 //! The analysis core of `tendon`: structure matrices of open-ended tendon transmissions
 //! (Ludvig 1997/98), their feasibility (LP and exact), canonical forms, number analysis,
 //! inverse torque and position tasks, unilateral dexterity (Kurtz & Hayward 1995), the general
-//! tendon/contact model and the dynamic tension optimizer (Gabiccini, Branchetti & Bicchi 2011),
-//! and the hand simulation built on it.
+//! tendon/contact model and the dynamic tension optimizer (Gabiccini, Branchetti & Bicchi 2011).
+//! The hand simulation built on them is the crate `tendon-sim`.
 //!
 //! Conventions: SI units; a structure matrix `A` is m×n (rows = tendons, columns = joints),
 //! `φ̇ = A q̇`, `τ = Aᵀ f`, `f ≥ 0`.
@@ -16,11 +16,10 @@ pub mod error;
 pub mod feasibility;
 pub mod inverse;
 pub mod io;
-mod kernels;
+pub mod kernels;
 pub mod matrix;
 pub mod model;
 pub mod number;
-pub mod sim;
 pub mod tension;
 
 pub use error::{Result, TendonError};

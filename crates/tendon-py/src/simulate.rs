@@ -3,7 +3,7 @@
 use crate::convert::{py_err, to_array1, to_array2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use tendon_core::sim::{self, Hand, HandSpec, LogOptions, SimOptions};
+use tendon_sim::{self as sim, Hand, HandSpec, LogOptions, SimOptions};
 
 /// Simulates the three-finger hand of Gabiccini, Branchetti & Bicchi (ICRA 2011), section VI.
 ///

@@ -1,7 +1,7 @@
 //! `tendon simulate`: the three-finger hand of section VI (Gabiccini et al.), written as an MCAP
 //! log for Foxglove, SVG plots and a JSON summary.
 //!
-//! JSON summary keys (see `tendon_core::sim::Summary`): `duration`, `control_steps`,
+//! JSON summary keys (see `tendon_sim::Summary`): `duration`, `control_steps`,
 //! `dynamics_steps`, `tracking_rms_m` (after the first 0.5 s), `tracking_max_m` (same window),
 //! `tracking_max_all_m`, `min_tension`, `max_sigma` (largest Table I value of the actual contact
 //! forces and Table II value of the commanded tensions; negative when all hold),
@@ -18,7 +18,7 @@ use crate::failure::CliError;
 use crate::output::{print_json, write_file};
 use crate::progress;
 use std::path::PathBuf;
-use tendon_core::sim::{self, Hand, HandSpec, LogOptions, SimOptions};
+use tendon_sim::{self as sim, Hand, HandSpec, LogOptions, SimOptions};
 
 /// Arguments of `tendon simulate`.
 #[derive(Debug, clap::Args)]

@@ -14,7 +14,7 @@ use super::hand::Hand;
 use super::reference::{self, Reference};
 use super::system::{State, System};
 use super::trajectory::Ellipse;
-use crate::error::{Result, TendonError};
+use tendon_core::error::{Result, TendonError};
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
 use std::time::Instant;

@@ -32,7 +32,7 @@
 
 use super::montana::{self, ContactCoords, place_k, psi_between};
 use super::surface::{PlacedSurface, Surface};
-use crate::error::{Result, TendonError};
+use tendon_core::error::{Result, TendonError};
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 

@@ -11,7 +11,7 @@
 //! 18 × 18 block and only the six object rows reach across the fingers. On the default hand this
 //! is about 1/6 of the dense factorization's work. The factorization runs by 6 × 6 body blocks.
 
-use crate::kernels::{Fused, MulAdd, Plain, dot, simd_available, with_simd};
+use tendon_core::kernels::{Fused, MulAdd, Plain, dot, simd_available, with_simd};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// Evaluates `$whole` with the lane count `$nrhs` as the constant `N` when it is a multiple
@@ -206,7 +206,7 @@ pub struct Envelope {
     first: Vec<usize>,
     /// Row-major lower triangle (entries left of `first[i]` unused).
     a: Vec<f64>,
-    /// Whether the AVX2/FMA kernels run ([`crate::kernels::simd_available`]).
+    /// Whether the AVX2/FMA kernels run ([`tendon_core::kernels::simd_available`]).
     simd: bool,
 }
 
@@ -515,7 +515,7 @@ fn factor_envelope<M: MulAdd>(n: usize, first: &[usize], a: &mut [f64]) -> bool 
 }
 
 /// Both substitutions of [`Envelope::solve`], for one right-hand side: the gather form with
-/// [`crate::kernels::dot`]'s four partial sums (half the cost of the one-lane
+/// [`tendon_core::kernels::dot`]'s four partial sums (half the cost of the one-lane
 /// [`forward`]/[`backward`] of [`Envelope::solve_many`]).
 #[inline(always)]
 fn solve_one<M: MulAdd>(n: usize, first: &[usize], a: &[f64], x: &mut [f64]) {

@@ -1,7 +1,7 @@
 //! The controller of section V: the computed-torque wrench (34) for every body, its
 //! distribution (35) into contact forces and tendon tensions by the particular solution (21)
 //! plus the active internal forces (23) chosen by the tension optimizer of section IV
-//! ([`crate::tension::TensionOptimizer`], warm-started from step to step), and τ = Γ t (36).
+//! ([`tendon_core::tension::TensionOptimizer`], warm-started from step to step), and τ = Γ t (36).
 //!
 //! At each control step, with Ḡ = [G T] at the measured state and K̄ its stiffness:
 //! `W = Ḡ K̄ Ḡᵀ` (envelope Cholesky, [`super::sparse`]), `f̄_p = K̄ Ḡᵀ W⁻¹ F^B` (21) and the internal-force basis
@@ -18,8 +18,8 @@ use super::reference::Reference;
 use super::rigid::{BodyState, rotation_vector, world_inertia};
 use super::sparse::{Envelope, SparseGbar};
 use super::system::{State, System};
-use crate::error::{Result, TendonError};
-use crate::tension::{
+use tendon_core::error::{Result, TendonError};
+use tendon_core::tension::{
     ContactSpec, ProblemLayout, Settings, TendonSpec, TensionOptimizer, TensionSolution,
 };
 use nalgebra::{DVector, Vector3};
@@ -172,7 +172,7 @@ impl Controller {
     }
 
     /// The constraints of the optimizer, in the order of its σ values.
-    pub fn constraints(&self) -> &[crate::tension::ConstraintRef] {
+    pub fn constraints(&self) -> &[tendon_core::tension::ConstraintRef] {
         self.opt.constraints()
     }
 

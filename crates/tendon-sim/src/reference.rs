@@ -30,8 +30,8 @@ use super::hand::ConnectionKind;
 use super::rigid::{self, BodyState, rotation_vector, world_inertia};
 use super::system::System;
 use super::trajectory::Ellipse;
-use crate::error::{Result, TendonError};
-use crate::kernels::{simd_available, with_simd};
+use tendon_core::error::{Result, TendonError};
+use tendon_core::kernels::{simd_available, with_simd};
 use nalgebra::{Isometry3, Matrix3, Translation3, Vector3};
 
 /// A finger's kept constraint rows count as dependent (a singular posture) when the smallest
@@ -354,7 +354,7 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::hand::Hand;
+    use crate::hand::Hand;
 
     #[test]
     fn reference_stays_on_the_contact_manifold() {

@@ -19,7 +19,7 @@
 //! optimizer's wall-clock solve times are reported only in the JSON summary.
 
 use super::run::SimResult;
-use crate::error::{Result, TendonError};
+use tendon_core::error::{Result, TendonError};
 use mcap::records::MessageHeader;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
@@ -176,7 +176,7 @@ fn mcap_err(e: mcap::McapError) -> TendonError {
     TendonError::Solver(format!("MCAP writer: {e}"))
 }
 
-/// The MCAP file of a run, as bytes (write it with [`crate::io::write_atomic`]).
+/// The MCAP file of a run, as bytes (write it with [`tendon_core::io::write_atomic`]).
 pub fn mcap_bytes(res: &SimResult, opts: &LogOptions) -> Result<Vec<u8>> {
     let viz = opts.viz_every.max(1);
     let mut w = mcap::Writer::new(Cursor::new(Vec::new())).map_err(mcap_err)?;
