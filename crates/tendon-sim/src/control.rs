@@ -18,11 +18,11 @@ use super::reference::Reference;
 use super::rigid::{BodyState, rotation_vector, world_inertia};
 use super::sparse::{Envelope, SparseGbar};
 use super::system::{State, System};
+use nalgebra::{DVector, Vector3};
 use tendon_core::error::{Result, TendonError};
 use tendon_core::tension::{
     ContactSpec, ProblemLayout, Settings, TendonSpec, TensionOptimizer, TensionSolution,
 };
-use nalgebra::{DVector, Vector3};
 
 /// Rank tolerance of the internal-force basis, relative to the largest column norm.
 pub const RANK_TOLERANCE: f64 = 1e-7;

@@ -32,9 +32,9 @@
 
 use super::montana::{self, ContactCoords, place_k, psi_between};
 use super::surface::{PlacedSurface, Surface};
-use tendon_core::error::{Result, TendonError};
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
+use tendon_core::error::{Result, TendonError};
 
 /// The bundled default hand (human-finger sized; see the comments in the file).
 pub const DEFAULT_HAND: &str = include_str!("hand.toml");

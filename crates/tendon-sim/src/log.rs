@@ -19,11 +19,11 @@
 //! optimizer's wall-clock solve times are reported only in the JSON summary.
 
 use super::run::SimResult;
-use tendon_core::error::{Result, TendonError};
 use mcap::records::MessageHeader;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
 use std::io::Cursor;
+use tendon_core::error::{Result, TendonError};
 
 /// Options of the log.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -30,9 +30,9 @@ use super::hand::ConnectionKind;
 use super::rigid::{self, BodyState, rotation_vector, world_inertia};
 use super::system::System;
 use super::trajectory::Ellipse;
+use nalgebra::{Isometry3, Matrix3, Translation3, Vector3};
 use tendon_core::error::{Result, TendonError};
 use tendon_core::kernels::{simd_available, with_simd};
-use nalgebra::{Isometry3, Matrix3, Translation3, Vector3};
 
 /// A finger's kept constraint rows count as dependent (a singular posture) when the smallest
 /// pivot of the Cholesky factor of A Aᵀ falls below this fraction of the largest (the ratio of

@@ -14,10 +14,10 @@ use super::hand::Hand;
 use super::reference::{self, Reference};
 use super::system::{State, System};
 use super::trajectory::Ellipse;
-use tendon_core::error::{Result, TendonError};
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
 use std::time::Instant;
+use tendon_core::error::{Result, TendonError};
 
 /// Options of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]

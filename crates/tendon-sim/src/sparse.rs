@@ -11,8 +11,8 @@
 //! 18 × 18 block and only the six object rows reach across the fingers. On the default hand this
 //! is about 1/6 of the dense factorization's work. The factorization runs by 6 × 6 body blocks.
 
-use tendon_core::kernels::{Fused, MulAdd, Plain, dot, simd_available, with_simd};
 use nalgebra::{DMatrix, Matrix3, Vector3};
+use tendon_core::kernels::{Fused, MulAdd, Plain, dot, simd_available, with_simd};
 
 /// Evaluates `$whole` with the lane count `$nrhs` as the constant `N` when it is a multiple
 /// of four up to 32 (the right-hand sides of a row then fit in registers), `$each` otherwise.
