@@ -42,6 +42,8 @@ enum Command {
     Merge(cmd::merge::Args),
     /// Synthesize, rank and report routings (Algorithm 4, all steps).
     Synth(cmd::synth::Args),
+    /// Export one design of a synthesis report as a MuJoCo model (MJCF).
+    Mjcf(cmd::mjcf::Args),
     /// Tendon forces for given joint torques (inverse torque task).
     Distribute(cmd::distribute::Args),
     /// Unilateral dexterity UD1/UF1 of a structure matrix or the spherical mechanism.
@@ -62,6 +64,7 @@ fn main() {
         Command::Enumerate(a) => cmd::enumerate::run(a, global),
         Command::Merge(a) => cmd::merge::run(a, global),
         Command::Synth(a) => cmd::synth::run(a, global),
+        Command::Mjcf(a) => cmd::mjcf::run(a, global),
         Command::Distribute(a) => cmd::distribute::run(a, global),
         Command::Dexterity(a) => cmd::dexterity::run(a, global),
         Command::Optimize(a) => cmd::optimize::run(a, global),

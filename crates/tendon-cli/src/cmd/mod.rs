@@ -6,6 +6,7 @@ pub mod distribute;
 pub mod enumerate;
 pub mod info;
 pub mod merge;
+pub mod mjcf;
 pub mod optimize;
 pub mod simulate;
 pub mod synth;

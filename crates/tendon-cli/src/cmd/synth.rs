@@ -1,16 +1,19 @@
-//! `tendon synth [--config design.toml] [--out DIR] [--top K] [--json]`: Ludvig's Algorithm 4 on a
-//! design configuration (the bundled TUB-PC-like finger without `--config`). Writes `report.json`,
-//! `report.md` and one SVG per top design into DIR, and prints a one-screen summary (or, with
-//! `--json`, `{"out", "candidates", "filters", "designs": [top designs], "files"}`).
+//! `tendon synth [--config design.toml] [--out DIR] [--top K] [--json] [--mjcf [--fixed]]`:
+//! Ludvig's Algorithm 4 on a design configuration (the bundled TUB-PC-like finger without
+//! `--config`). Writes `report.json`, `report.md` and one SVG per top design into DIR (with
+//! `--mjcf` also `design-K-ID.xml`, the MuJoCo model, beside each SVG), and prints a one-screen
+//! summary (or, with `--json`, `{"out", "candidates", "filters", "designs": [top designs],
+//! "files"}`).
 
 use crate::Global;
 use crate::failure::CliError;
-use crate::output::print_json;
+use crate::output::{print_json, write_file};
 use crate::progress::bar;
 use indicatif::ProgressBar;
 use std::path::PathBuf;
 use std::sync::Mutex;
 use tendon_synth::design::{DesignConfig, Progress, SynthReport, report, synthesize};
+use tendon_synth::mjcf::{self, TendonKind};
 
 /// Arguments of `tendon synth`.
 #[derive(Debug, clap::Args)]
@@ -28,6 +31,13 @@ pub struct Args {
     /// Print the summary as JSON on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Also write each drawn design as a MuJoCo model, `design-K-ID.xml` beside its SVG (see
+    /// `tendon mjcf`).
+    #[arg(long)]
+    pub mjcf: bool,
+    /// With `--mjcf`: `<fixed>` tendons (coef = −a_ij) instead of spatial tendons.
+    #[arg(long, requires = "mjcf")]
+    pub fixed: bool,
     /// Print the bundled default configuration and exit.
     #[arg(long)]
     pub print_default: bool,
@@ -64,6 +74,14 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
         None => DesignConfig::bundled(),
     };
     let top = args.top.unwrap_or(cfg.rank.top);
+    let kind = if args.fixed {
+        TendonKind::Fixed
+    } else {
+        TendonKind::Spatial
+    };
+    if args.mjcf {
+        mjcf::check_config(&cfg, kind)?;
+    }
     let progress = Bar {
         global,
         bar: Mutex::new(None),
@@ -72,7 +90,18 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
     if let Some(b) = progress.bar.lock().expect("progress lock").take() {
         b.finish_and_clear();
     }
-    let files = report::write(&mut result, &args.out, top)?;
+    report::name_schematics(&mut result, top);
+    let models = if args.mjcf {
+        mjcf::drawn_designs(&result, kind)?
+    } else {
+        Vec::new()
+    };
+    let mut files = report::write(&mut result, &args.out, top)?;
+    for (name, text) in models {
+        let path = args.out.join(name);
+        write_file(&path, text.as_bytes())?;
+        files.push(path);
+    }
     if args.json {
         print_json(&serde_json::json!({
             "out": args.out.display().to_string(),

@@ -4,10 +4,12 @@
 //! [`StructureMatrix`] holds real entries (signed pulley radii in metres, or ±1/0 for a normalized
 //! structure); [`NormalizedMatrix`] holds entries in {-1, 0, 1} as `i8` for exact integer arithmetic.
 
+mod mjcf;
 mod normalized;
 mod parse;
 mod warnings;
 
+pub use mjcf::{looks_like_xml, parse_mjcf};
 pub use normalized::NormalizedMatrix;
 pub use parse::{parse_str, read_path};
 pub use warnings::{MatrixWarning, warnings};

@@ -1,22 +1,28 @@
 //! Reading structure matrices: JSON (`{"matrix": [[...]], ...}` or a bare `[[...]]`) and a plain
 //! text form, one tendon per line, either numbers (`1 -1 0`, commas allowed) or a sign string
-//! (`+-0`). `#` starts a comment; blank lines are skipped. The path `-` reads stdin.
+//! (`+-0`). `#` starts a comment; blank lines are skipped. The path `-` reads stdin. An MJCF
+//! model (a `.xml` file, or text starting with `<`) gives the matrix of its `<fixed>` tendons
+//! ([`parse_mjcf`]).
 
+use super::mjcf::{looks_like_xml, parse_mjcf};
 use super::{MatrixDoc, StructureMatrix};
 use crate::error::{Result, TendonError};
 use std::io::Read;
 
-/// Parses `text` (JSON or the text form); `source_name` is used in error messages.
+/// Parses `text` (JSON, MJCF or the text form); `source_name` is used in error messages.
 pub fn parse_str(text: &str, source_name: &str) -> Result<StructureMatrix> {
     let trimmed = text.trim_start();
-    if trimmed.starts_with('{') || trimmed.starts_with('[') {
+    if looks_like_xml(trimmed) {
+        parse_mjcf(text, source_name)
+    } else if trimmed.starts_with('{') || trimmed.starts_with('[') {
         parse_json(trimmed, source_name)
     } else {
         parse_text(text, source_name)
     }
 }
 
-/// Reads and parses the file at `path`; `-` reads stdin.
+/// Reads and parses the file at `path`; `-` reads stdin. A path ending in `.xml` is read as MJCF
+/// whatever its first character.
 pub fn read_path(path: &str) -> Result<StructureMatrix> {
     let (text, name) = if path == "-" {
         let mut s = String::new();
@@ -34,6 +40,9 @@ pub fn read_path(path: &str) -> Result<StructureMatrix> {
         })?;
         (s, path.to_string())
     };
+    if path.to_ascii_lowercase().ends_with(".xml") {
+        return parse_mjcf(&text, &name);
+    }
     parse_str(&text, &name)
 }
 

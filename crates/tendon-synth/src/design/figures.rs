@@ -28,6 +28,10 @@ pub struct Design {
     pub radii: Vec<Vec<f64>>,
     /// The real structure matrix `A` (signed radii, m×n): `τ = Aᵀ f`.
     pub matrix: Vec<Vec<f64>>,
+    /// Joint names, joint 1 first (`q1`, `q2`, …): the joints of the MJCF export.
+    pub joint_names: Vec<String>,
+    /// Tendon names, row 1 first (`t1`, `t2`, …): the tendons and actuators of the MJCF export.
+    pub tendon_names: Vec<String>,
     /// Worst-case largest tendon force over the task (N), exact (see `task`).
     pub peak_force: f64,
     /// Where the worst case is attained.
@@ -122,6 +126,8 @@ pub fn figures(
         matrix: (0..m)
             .map(|j| (0..n).map(|i| a[(j, i)]).collect())
             .collect(),
+        joint_names: (1..=n).map(|i| format!("q{i}")).collect(),
+        tendon_names: (1..=m).map(|j| format!("t{j}")).collect(),
         peak_force: peak,
         worst_case: geometry.worst.clone(),
         total_force: tendon_peak.iter().sum(),
