@@ -8,6 +8,7 @@ mod dexterity;
 mod distribute;
 mod enumerate;
 mod feasibility;
+mod matrix;
 mod number;
 mod optimize;
 mod simulate;
@@ -19,6 +20,7 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _tendon(m: &Bound<'_, PyModule>) -> PyResult<()> {
     feasibility::register(m)?;
+    matrix::register(m)?;
     canonical::register(m)?;
     number::register(m)?;
     enumerate::register(m)?;

@@ -6,6 +6,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use std::path::PathBuf;
 use tendon_synth::design::{DesignConfig, NoProgress, SynthReport, report, synthesize as run};
+use tendon_synth::mjcf::{MjcfDesign, TendonKind};
 
 /// The configuration from None (bundled default), a dict, a TOML string or a path.
 fn config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<DesignConfig> {
@@ -128,8 +129,62 @@ fn synthesize_report<'py>(
     Ok(obj)
 }
 
+/// The MuJoCo model (MJCF text) of design ``design`` (its id, e.g. "3x4-1") of a synthesis
+/// report: ``report`` is the path of a report.json, its JSON text, or the dict of
+/// ``synthesize_report``. Spatial tendons wrapping one cylinder per pulley, or ``<fixed>``
+/// tendons (``coef = −a_ij``) with ``fixed=True``; one pull-only motor per tendon (``gear=-1``:
+/// a control f ≥ 0 pulls with f N), ``tendonpos``/``actuatorfrc`` sensors. With ``out`` also
+/// writes the file (whole or not at all). With MuJoCo's tendon length L, ``dL/dq = −A``.
+#[pyfunction]
+#[pyo3(signature = (report, design, out = None, fixed = false))]
+fn export_mjcf(
+    report: &Bound<'_, PyAny>,
+    design: &str,
+    out: Option<PathBuf>,
+    fixed: bool,
+) -> PyResult<String> {
+    let (text, source) = if report.is_instance_of::<PyDict>() {
+        let default = report
+            .py()
+            .import("operator")?
+            .call_method1("methodcaller", ("tolist",))?;
+        let kwargs = PyDict::new(report.py());
+        kwargs.set_item("default", default)?;
+        let text: String = report
+            .py()
+            .import("json")?
+            .call_method("dumps", (report,), Some(&kwargs))?
+            .extract()?;
+        (text, "<dict>".to_string())
+    } else if let Ok(s) = report.extract::<String>()
+        && s.trim_start().starts_with('{')
+    {
+        (s, "<string>".to_string())
+    } else {
+        let path: PathBuf = report.extract().map_err(|_| {
+            PyValueError::new_err("report must be a path, JSON text or a dict of synthesize_report")
+        })?;
+        let name = path.display().to_string();
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?;
+        (text, name)
+    };
+    let d = MjcfDesign::from_report(&text, &source, design).map_err(py_err)?;
+    let kind = if fixed {
+        TendonKind::Fixed
+    } else {
+        TendonKind::Spatial
+    };
+    let xml = d.to_xml(kind).map_err(py_err)?;
+    if let Some(path) = out {
+        tendon_core::io::write_atomic(&path, xml.as_bytes()).map_err(py_err)?;
+    }
+    Ok(xml)
+}
+
 /// Registers this module's functions on `m`.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(export_mjcf, m)?)?;
     m.add_function(wrap_pyfunction!(synthesize, m)?)?;
     m.add_function(wrap_pyfunction!(synthesize_report, m)?)?;
     Ok(())

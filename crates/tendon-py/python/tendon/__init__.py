@@ -6,6 +6,12 @@ out as numpy arrays; bad input raises ``ValueError`` with the same message as th
 
 from . import _tendon
 from ._tendon import *  # noqa: F401,F403
+from .matrix import StructureMatrix, read_matrix
+from .mujoco import from_mujoco
 
-__all__ = [name for name in dir(_tendon) if not name.startswith("_")]
+__all__ = [name for name in dir(_tendon) if not name.startswith("_")] + [
+    "StructureMatrix",
+    "read_matrix",
+    "from_mujoco",
+]
 __version__ = "0.1.0"

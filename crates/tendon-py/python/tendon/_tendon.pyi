@@ -93,6 +93,23 @@ def synthesize_report(
 ) -> Dict[str, Any]:
     """The whole report: ``config``, ``candidates``, ``filters`` (survivors after each Step 4
     filter) and ``designs`` (all, best first, as in ``synthesize``)."""
+# --- MuJoCo bridge (issue 11): MJCF export; from_mujoco and read_matrix are pure Python ---
+
+def export_mjcf(
+    report: Union[str, Dict[str, Any], Any],
+    design: str,
+    out: Optional[str] = None,
+    fixed: bool = False,
+) -> str:
+    """MJCF text of design ``design`` (its id) of a synthesis report (path of report.json, its
+    JSON text or the dict of synthesize_report): spatial tendons wrapping one cylinder per pulley
+    (``<fixed>`` tendons with coef = −a_ij when ``fixed``), pull-only motors (gear −1, control
+    f ≥ 0 pulls with f N, limit tendons.max_force), tendonpos/actuatorfrc sensors. dL/dq = −A.
+    ``out`` also writes the file (whole or not at all)."""
+    ...
+
+def _read_matrix(path: Any) -> Dict[str, Any]: ...
+
 # --- inverse torque task and unilateral dexterity (issue 4) ---
 
 def distribute(
@@ -106,6 +123,30 @@ def distribute(
     """Tendon forces with Aᵀf = τ, f_min ≤ f (≤ f_max), minimizing sum/max/norm.
     tau (n,) -> forces (m,); tau (k, n) -> forces (k, m)."""
     ...
+
+class RealtimeDistributor:
+    """Least tendon forces at control rate for an n x (n+1) structure with a positive null vector
+    (Ludvig eqs 52-58, factorized once): Aᵀf = τ, f ≥ f_min, minimizing sum, max and norm at once.
+    ``distribute(tau, out)`` writes into ``out`` and allocates nothing; ValueError above f_max."""
+
+    def __init__(self, a: ArrayLike, f_min: float = 0.0, f_max: Optional[float] = None) -> None: ...
+    def distribute(
+        self, tau: npt.NDArray[np.float64], out: Optional[npt.NDArray[np.float64]] = None
+    ) -> npt.NDArray[np.float64]:
+        """Forces (m,) in N for joint torques tau (n,) in N·m; ``out`` is returned when given."""
+        ...
+    @property
+    def n(self) -> int: ...
+    @property
+    def m(self) -> int: ...
+    @property
+    def f_min(self) -> float: ...
+    @property
+    def f_max(self) -> Optional[float]: ...
+    @property
+    def pseudo_torque(self) -> float:
+        """τ_p (eq 58) of the last call, NaN before the first."""
+        ...
 
 def dexterity(j: Any) -> Dict[str, Any]:
     """ud1, uf1, h, h_min, singular_values, condition of J (m, n) or a batch (k, m, n)."""
