@@ -17,6 +17,7 @@ pub mod feasibility;
 pub mod inverse;
 pub mod io;
 mod kernels;
+pub mod linalg;
 pub mod matrix;
 pub mod model;
 pub mod number;

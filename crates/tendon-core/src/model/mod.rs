@@ -16,7 +16,6 @@
 
 pub mod connection;
 pub mod frame;
-pub mod linalg;
 pub mod rigid;
 pub mod system;
 pub mod tendon;

@@ -7,10 +7,10 @@
 //! [`ForceDistribution::stiffness_map`].
 
 use super::connection::Connection;
-use super::linalg::{column_basis, null_space, pinv_psd, rank};
 use super::rigid::{Body, wrench_transform};
 use super::tendon::{Tendon, selection_matrix, tendon_matrix};
 use crate::error::{Result, TendonError};
+use crate::linalg::{column_basis, null_space, pinv_psd, rank};
 use crate::tension::{ContactSpec, ProblemLayout, TendonSpec};
 use nalgebra::{DMatrix, DVector, Isometry3};
 use serde::{Deserialize, Serialize};

@@ -1,16 +1,31 @@
-//! Rank decisions by SVD with a documented tolerance: a singular value counts as zero when it is
-//! at most `max(1e-10, max(rows, cols) · ε_machine) · σ_max` (numpy's `matrix_rank` convention,
-//! widened to 1e-10 relative so that round-off in products such as M B of (23) is not mistaken
-//! for a direction), or at most an absolute floor of 1e-300.
+//! Rank decisions by SVD with the crate's one documented tolerance rule, used by every rank
+//! decision of the crate (the model's (21)-(23) and the feasibility LP paths):
+//!
+//! a singular value σ counts as zero when `σ ≤ max(rows, cols) · 1e-10 · σ_max`.
+//!
+//! This is numpy's `matrix_rank` rule `max(rows, cols) · ε · σ_max` with the machine epsilon ε
+//! widened to [`RELATIVE`] = 1e-10, so that round-off in products such as M B of (23), and the
+//! about 1e-8-relative inaccuracy of interior-point solutions, is not mistaken for a direction.
+//! The rule is relative only (no absolute floor): multiplying a matrix by any positive factor
+//! leaves its rank unchanged, and the zero matrix has rank 0. Rank decisions that must not
+//! depend on the scale of single rows or columns either (feasibility, Ludvig Lemma 1) are taken
+//! on the equilibrated matrix ([`super::scaling`]).
 
 use nalgebra::DMatrix;
 
-/// Relative floor of the rank tolerance.
+/// The relative factor of the rank tolerance (see the module docs).
 pub const RELATIVE: f64 = 1e-10;
 
-/// The rank tolerance for a matrix with these dimensions and largest singular value.
+/// The rank tolerance `max(rows, cols) · RELATIVE · sigma_max` for a matrix with these
+/// dimensions and largest singular value (or another scale, see [`column_basis`]).
 pub fn rank_tolerance(rows: usize, cols: usize, sigma_max: f64) -> f64 {
-    ((rows.max(cols) as f64 * f64::EPSILON).max(RELATIVE) * sigma_max).max(1e-300)
+    rows.max(cols) as f64 * RELATIVE * sigma_max
+}
+
+/// The number of singular values `s` above [`rank_tolerance`] of a `rows`×`cols` matrix.
+pub fn rank_of_singular_values(rows: usize, cols: usize, s: &[f64]) -> usize {
+    let tol = rank_tolerance(rows, cols, s.iter().copied().fold(0.0, f64::max));
+    s.iter().filter(|&&v| v > tol).count()
 }
 
 /// An orthonormal basis (columns) of the null space N(A).
@@ -67,8 +82,7 @@ pub fn rank(a: &DMatrix<f64>) -> usize {
         return 0;
     }
     let sv = a.clone().svd(false, false).singular_values;
-    let tol = rank_tolerance(m, n, sv.max());
-    sv.iter().filter(|&&s| s > tol).count()
+    rank_of_singular_values(m, n, sv.as_slice())
 }
 
 /// Pseudo-inverse of a symmetric positive semidefinite matrix by SVD, with [`rank_tolerance`].
