@@ -359,3 +359,227 @@ fn bad_input_is_an_error() {
     let e = parse_str("1 0\n1\n", "y.txt").unwrap_err();
     assert_eq!(e.to_string(), "y.txt: row 2 has 1 entries but row 1 has 2");
 }
+
+/// Multiplies row j by `rows[j]` and column i by `cols[i]`.
+fn rescale(a: &StructureMatrix, rows: &[f64], cols: &[f64]) -> StructureMatrix {
+    let scaled: Vec<Vec<f64>> = (0..a.m())
+        .map(|j| {
+            (0..a.n())
+                .map(|i| rows[j] * a.get(j, i) * cols[i])
+                .collect()
+        })
+        .collect();
+    StructureMatrix::from_rows(&scaled).unwrap()
+}
+
+/// Issue 14: a joint whose radii are 1e12 (or 1e9) times the other's. Feasible (h = [1, 1, 2]
+/// balances it), with the null vector in the matrix's units and no solver error; the same with
+/// tendons rescaled (h then scales inversely).
+#[test]
+fn rescaled_joint_example_is_feasible() {
+    for big in [1e9, 1e12] {
+        let a = StructureMatrix::from_rows(&[vec![big, 1.0], vec![-big, 1.0], vec![0.0, -1.0]])
+            .unwrap();
+        let r = check(&a).unwrap();
+        assert!(r.feasible, "{big}: {r:?}");
+        assert!(r.reason.is_none() && r.certificate.is_none());
+        assert_eq!(r.rank, 2);
+        assert!((r.margin - 0.5).abs() < 1e-6, "{}", r.margin);
+        let h = r.null_vector.unwrap();
+        for (x, y) in h.iter().zip([0.5, 0.5, 1.0]) {
+            assert!((x - y).abs() < 1e-6, "{h:?}");
+        }
+        assert!(lp::is_feasible_lemma3(&a).unwrap());
+        assert!(lp::is_feasible_algorithm2(&a).unwrap());
+        assert!(tendon_core::feasibility::is_feasible(&a).unwrap());
+        // Tendon 3 pulled through a pulley 1e-8 times smaller: h_3 grows by 1e8.
+        let b = rescale(&a, &[1.0, 1.0, 1e-8], &[1.0, 1.0]);
+        let r = check(&b).unwrap();
+        assert!(r.feasible);
+        let h = r.null_vector.unwrap();
+        assert!(
+            (h[2] - 1.0).abs() < 1e-9 && (h[0] - 0.5e-8).abs() < 1e-12,
+            "{h:?}"
+        );
+    }
+}
+
+/// A random m×n real matrix: the sign pattern of `random_normalized` with magnitudes in [0.2, 5].
+fn random_real(rng: &mut StdRng, m: usize, n: usize) -> StructureMatrix {
+    let rows: Vec<Vec<f64>> = (0..m)
+        .map(|_| {
+            (0..n)
+                .map(|_| f64::from(rng.random_range(-1i8..=1)) * rng.random_range(0.2..5.0))
+                .collect()
+        })
+        .collect();
+    StructureMatrix::from_rows(&rows).unwrap()
+}
+
+/// `a` (normalized or real) with rows and columns scaled by 10^U(-9, 9).
+fn random_rescale(rng: &mut StdRng, a: &StructureMatrix) -> StructureMatrix {
+    let rows: Vec<f64> = (0..a.m())
+        .map(|_| 10f64.powf(rng.random_range(-9.0..9.0)))
+        .collect();
+    let cols: Vec<f64> = (0..a.n())
+        .map(|_| 10f64.powf(rng.random_range(-9.0..9.0)))
+        .collect();
+    rescale(a, &rows, &cols)
+}
+
+/// The unscaled test matrix k: real for one k in `real_every`, normalized otherwise; n ≤
+/// `max_n`, m from n to 2n + 1.
+fn scale_case(k: u64, max_n: usize, real_every: u64) -> (StructureMatrix, StdRng) {
+    let mut rng = StdRng::seed_from_u64(k ^ 0x5ca1e);
+    let n = rng.random_range(1..=max_n);
+    let m = rng.random_range(n..=2 * n + 1);
+    let a = if k % real_every != 1 {
+        structure(&random_normalized(&mut rng, m, n))
+    } else {
+        random_real(&mut rng, m, n)
+    };
+    (a, rng)
+}
+
+/// The verdicts of 10⁴ random matrices (n ≤ 5, one in ten real, the others sign matrices) with
+/// rows and columns rescaled by 10^U(-9, 9) equal those of the unscaled matrices (the exact
+/// verdict for sign matrices, the LP verdict for real ones), with no solver error; both
+/// verdicts occur in bulk. (clarabel's generic code runs unoptimized in a debug build, so the
+/// real matrices, two LPs each, set the time.)
+#[test]
+fn rescaled_verdicts_equal_unscaled() {
+    rescaled_verdicts(10_000, 10);
+}
+
+/// [`rescaled_verdicts_equal_unscaled`] on 10⁵ matrices, half of them real.
+#[test]
+#[ignore = "full variant (minutes in a debug build); the default runs 10^4 matrices"]
+fn rescaled_verdicts_equal_unscaled_full() {
+    rescaled_verdicts(100_000, 2);
+}
+
+fn rescaled_verdicts(count: u64, real_every: u64) {
+    let both = (0..count)
+        .into_par_iter()
+        .map(|k| {
+            let (a, mut rng) = scale_case(k, 5, real_every);
+            let b = random_rescale(&mut rng, &a);
+            let fail = |e| panic!("matrix {k}: {e} {b:?}");
+            let unscaled = if a.is_normalized() {
+                is_feasible_exact(&a.to_normalized().unwrap()).unwrap()
+            } else {
+                lp::is_feasible_lemma3(&a).unwrap_or_else(fail)
+            };
+            let scaled = tendon_core::feasibility::is_feasible(&b).unwrap_or_else(fail);
+            assert_eq!(scaled, unscaled, "matrix {k}: {a:?} rescaled {b:?}");
+            [usize::from(!unscaled), usize::from(unscaled)]
+        })
+        .reduce(|| [0, 0], |x, y| [x[0] + y[0], x[1] + y[1]]);
+    assert!(
+        both[0] as u64 > count / 10 && both[1] as u64 > count / 10,
+        "{both:?}"
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// The whole report is scale-free: rescaling rows and columns by 10^U(-9, 9) keeps the
+    /// verdict, rank, margin, passive tendons and the kind of reason of the unscaled matrix;
+    /// the null vector and certificate are valid in the rescaled matrix's units.
+    #[test]
+    fn reports_are_scale_free(k in any::<u64>()) {
+        let (a, mut rng) = scale_case(k, 5, 2);
+        let b = random_rescale(&mut rng, &a);
+        let (ra, rb) = (check(&a).unwrap(), check(&b).unwrap());
+        prop_assert_eq!(ra.feasible, rb.feasible, "{:?} {:?}", a, b);
+        prop_assert_eq!(ra.rank, rb.rank);
+        prop_assert!((ra.margin - rb.margin).abs() < 1e-6, "{} {}", ra.margin, rb.margin);
+        prop_assert_eq!(&ra.passive_tendons, &rb.passive_tendons);
+        let kind = |r: &tendon_core::feasibility::FeasibilityReport| {
+            r.reason.as_ref().map(|x| std::mem::discriminant(&x.reason))
+        };
+        prop_assert_eq!(kind(&ra), kind(&rb));
+        if a.is_normalized() {
+            prop_assert_ne!(rb.method, Method::Lp);
+        }
+        if let Some(h) = &rb.null_vector {
+            prop_assert!(h.iter().all(|&x| x > 0.0));
+            for i in 0..b.n() {
+                let (s, top) = (0..b.m()).fold((0.0, 0.0f64), |(s, t), j| {
+                    (s + b.get(j, i) * h[j], t.max((b.get(j, i) * h[j]).abs()))
+                });
+                prop_assert!(s.abs() <= 1e-7 * top, "{:?} {:?}", b, h);
+            }
+        }
+        if let Some(c) = &rb.certificate {
+            for j in 0..b.m() {
+                let terms: Vec<f64> = (0..b.n()).map(|i| b.get(j, i) * c[i]).collect();
+                let top = terms.iter().fold(0.0f64, |t, x| t.max(x.abs()));
+                prop_assert!(terms.iter().sum::<f64>() >= -1e-7 * top, "{:?} {:?}", b, c);
+            }
+        }
+    }
+}
+
+/// `a` without tendon `j`.
+fn without(a: &StructureMatrix, j: usize) -> StructureMatrix {
+    let rows: Vec<Vec<f64>> = (0..a.m())
+        .filter(|&k| k != j)
+        .map(|k| a.row(k).to_vec())
+        .collect();
+    StructureMatrix::from_rows(&rows).unwrap()
+}
+
+/// The passive tendons of the LP path (one margin LP, an O(m n) certificate per tendon and an
+/// n-variable LP where it fails) equal those of the per-tendon method (a Lemma-3 LP for every
+/// matrix without one tendon) on 100 random real matrices, rescaled or not; both kinds of
+/// tendon occur in bulk.
+#[test]
+fn passive_scan_agrees_with_per_tendon_lps() {
+    let counts = (0..100u64)
+        .into_par_iter()
+        .map(|k| {
+            let mut rng = StdRng::seed_from_u64(k ^ 0xfa55);
+            let n = rng.random_range(2..=5);
+            let m = rng.random_range(n + 2..=2 * n + 4);
+            let mut a = random_real(&mut rng, m, n);
+            if k % 3 == 0 {
+                a = random_rescale(&mut rng, &a);
+            }
+            let r = check(&a).unwrap();
+            let mut tally = [0usize; 3];
+            // Sign patterns of few joints are often rescaled sign matrices (exact path).
+            tally[2] = usize::from(r.method == Method::Lp);
+            for j in 0..m {
+                let old = r.feasible && lp::is_feasible_lemma3(&without(&a, j)).unwrap();
+                assert_eq!(
+                    r.passive_tendons.contains(&j),
+                    old,
+                    "matrix {k}, tendon {j}: {a:?}"
+                );
+                if r.feasible {
+                    tally[usize::from(old)] += 1;
+                }
+            }
+            tally
+        })
+        .reduce(|| [0, 0, 0], |x, y| [x[0] + y[0], x[1] + y[1], x[2] + y[2]]);
+    assert!(
+        counts[0] > 60 && counts[1] > 60 && counts[2] > 50,
+        "active, passive, LP-path matrices: {counts:?}"
+    );
+}
+
+/// A large structure (120 tendons, 12 joints): the passive tendons of the report are exactly
+/// those whose removal leaves a feasible structure, checked for a sample of 12 tendons.
+#[test]
+fn passive_scan_of_a_large_matrix() {
+    let mut rng = StdRng::seed_from_u64(400);
+    let a = random_real(&mut rng, 120, 12);
+    let r = check(&a).unwrap();
+    assert!(r.feasible);
+    for j in (0..120).step_by(10) {
+        let old = lp::is_feasible_lemma3(&without(&a, j)).unwrap();
+        assert_eq!(r.passive_tendons.contains(&j), old, "tendon {j}");
+    }
+}

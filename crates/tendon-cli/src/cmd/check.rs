@@ -6,13 +6,17 @@
 //! "null_vector", "passive_tendons", "active_tendons" (0-based), "reason" (null when feasible,
 //! else {"kind", ..., "message"}), "certificate", "warnings", "normalized", "method", and
 //! "name" when the input has one.
+//!
+//! A check that takes longer than a second (the passive-tendon scan of a matrix with hundreds
+//! of tendons) shows its progress on stderr ([`Delayed`]).
 
 use crate::Global;
 use crate::failure::CliError;
 use crate::output::print_json;
+use crate::progress::Delayed;
 use tendon_core::StructureMatrix;
 use tendon_core::feasibility::diagnosis::format_vector;
-use tendon_core::feasibility::{FeasibilityReport, check};
+use tendon_core::feasibility::{FeasibilityReport, check_with_progress};
 use tendon_core::matrix::read_path;
 
 /// Arguments of `tendon check`.
@@ -26,9 +30,11 @@ pub struct Args {
 }
 
 /// Runs `tendon check`.
-pub fn run(args: &Args, _global: Global) -> Result<(), CliError> {
+pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
     let a = read_path(&args.file)?;
-    let report = check(&a)?;
+    let mut progress = Delayed::new(global, "passive tendons");
+    let report = check_with_progress(&a, &mut |done, total| progress.update(done, total))?;
+    drop(progress);
     if args.json {
         let mut value = serde_json::to_value(&report)?;
         if let (Some(name), Some(obj)) = (&a.name, value.as_object_mut()) {

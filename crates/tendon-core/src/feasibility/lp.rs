@@ -1,6 +1,6 @@
 //! LP paths of feasibility for general (real) structure matrices, via clarabel
 //! ([`ConicProblem`]). Interior-point solutions sit about 1e-8 inside their bounds, so every
-//! verdict compares with a tolerance ([`MARGIN_TOL`], [`rank_tolerance`]).
+//! verdict compares with a tolerance ([`MARGIN_TOL`], [`crate::linalg::rank_tolerance`]).
 //!
 //! - Algorithm 2 (Lemma 4, eqs 24-25): `A` is feasible iff each of the 2n LPs `Aᵀf = ±e_i`,
 //!   `f ≥ 0` has a solution ([`is_feasible_algorithm2`]).
@@ -9,12 +9,19 @@
 //!   `t* = max t  s.t.  Aᵀh = 0,  h_j ≥ t,  −1 ≤ h_j ≤ 1`.
 //!   `t* ∈ [0, 1]` (h = 0, t = 0 is admissible); `t* > 0` iff a strictly positive null vector
 //!   exists, and then `h/t*` balances every tendon at unit pretension or more with the largest
-//!   internal force normalized to 1. It does not change when `A` is scaled (radii in metres), but
-//!   it does when single tendons are rescaled. The report sets the margin to 0 when rank `A` < n
-//!   (infeasible by Lemma 1 whatever `t*`), so that "feasible ⇔ margin > 0".
+//!   internal force normalized to 1. It does not change when a joint column is rescaled, but it
+//!   does when single tendons are.
+//!
+//! Scale-free verdicts: [`is_feasible_algorithm2`], [`is_feasible_lemma3`] and
+//! [`numerical_rank`] decide on the equilibrated matrix `Â = D_r A D_c` ([`super::scaled`]), so
+//! that rescaling joints or tendons by any positive factors changes nothing. The building
+//! blocks ([`margin`], [`independent_joints`], [`reachable`], [`unreachable_unit_torque`],
+//! [`lp_certificate`]) take the matrix as given; [`super::check`] hands them `Â`.
 
+use super::scaled::{Scaled, unit_inf};
 use crate::conic::{ConicProblem, ConicStatus};
 use crate::error::{Result, TendonError};
+use crate::linalg::{rank_of_singular_values, rank_tolerance};
 use crate::matrix::StructureMatrix;
 use nalgebra::{DMatrix, DVector, Dyn, SVD};
 
@@ -31,22 +38,15 @@ pub struct Margin {
     pub null_vector: Vec<f64>,
 }
 
-/// Singular values below this are zero: `max(m, n) · 1e-10 · σ_max` (at least 1e-12).
-pub fn rank_tolerance(a: &StructureMatrix) -> f64 {
-    tolerance(a, &a.to_dmatrix().singular_values())
-}
-
-/// [`rank_tolerance`] from the singular values `s` of `a` (or of `aᵀ`).
-fn tolerance(a: &StructureMatrix, s: &DVector<f64>) -> f64 {
-    let top = s.iter().copied().fold(0.0, f64::max);
-    (a.m().max(a.n()) as f64 * 1e-10 * top).max(1e-12)
-}
-
-/// Numerical rank of `A` (SVD, [`rank_tolerance`]).
+/// Numerical rank of `A` (SVD of the equilibrated `Â`, the rule of [`crate::linalg::rank`]).
 pub fn numerical_rank(a: &StructureMatrix) -> usize {
+    rank_as_given(&Scaled::new(a).hat)
+}
+
+/// Numerical rank of `A` itself (SVD, [`crate::linalg::rank_tolerance`]).
+pub(crate) fn rank_as_given(a: &StructureMatrix) -> usize {
     let s = a.to_dmatrix().singular_values();
-    let tol = tolerance(a, &s);
-    s.iter().filter(|&&v| v > tol).count()
+    rank_of_singular_values(a.m(), a.n(), s.as_slice())
 }
 
 /// The joints whose columns of `A` are linearly independent of the earlier kept ones (see
@@ -65,7 +65,7 @@ struct JointEquations {
     at: DMatrix<f64>,
     /// Its SVD, for the least-squares range test.
     svd: SVD<f64, Dyn, Dyn>,
-    /// [`rank_tolerance`].
+    /// [`crate::linalg::rank_tolerance`].
     tol: f64,
     /// Joints with independent columns of A (pivot-free Gram-Schmidt in joint order, twice
     /// orthogonalized, norms against `tol`).
@@ -76,7 +76,7 @@ impl JointEquations {
     fn new(a: &StructureMatrix) -> Self {
         let at = a.to_dmatrix().transpose();
         let svd = at.clone().svd(true, true);
-        let tol = tolerance(a, &svd.singular_values);
+        let tol = rank_tolerance(a.m(), a.n(), svd.singular_values.max());
         let mut basis: Vec<DVector<f64>> = Vec::new();
         let mut joints = Vec::new();
         for (i, row) in at.row_iter().enumerate() {
@@ -160,9 +160,9 @@ pub fn unreachable_unit_torque(a: &StructureMatrix) -> Result<Option<(usize, f64
     Ok(None)
 }
 
-/// Feasibility by Algorithm 2 (Lemma 4): 2n LPs.
+/// Feasibility by Algorithm 2 (Lemma 4): 2n LPs on the equilibrated `Â`.
 pub fn is_feasible_algorithm2(a: &StructureMatrix) -> Result<bool> {
-    unreachable_unit_torque(a).map(|u| u.is_none())
+    unreachable_unit_torque(&Scaled::new(a).hat).map(|u| u.is_none())
 }
 
 /// The margin LP of Lemma 3 (see the module docs).
@@ -197,9 +197,15 @@ pub fn margin(a: &StructureMatrix) -> Result<Margin> {
     })
 }
 
-/// Feasibility by the one-LP form of Lemma 3: rank `A` = n and margin > [`MARGIN_TOL`].
+/// Feasibility by the one-LP form of Lemma 3 on the equilibrated `Â`: rank `Â` = n and the
+/// margin of `Â` > [`MARGIN_TOL`].
 pub fn is_feasible_lemma3(a: &StructureMatrix) -> Result<bool> {
-    Ok(numerical_rank(a) == a.n() && margin(a)?.margin > MARGIN_TOL)
+    lemma3_as_given(&Scaled::new(a).hat)
+}
+
+/// [`is_feasible_lemma3`] on `A` as given.
+pub(crate) fn lemma3_as_given(a: &StructureMatrix) -> Result<bool> {
+    Ok(rank_as_given(a) == a.n() && margin(a)?.margin > MARGIN_TOL)
 }
 
 /// A certificate of infeasibility for a real matrix: `c ≠ 0` with `A c ≥ 0` (up to solver
@@ -209,7 +215,7 @@ pub fn is_feasible_lemma3(a: &StructureMatrix) -> Result<bool> {
 pub fn lp_certificate(a: &StructureMatrix) -> Result<Option<Vec<f64>>> {
     let (m, n) = (a.m(), a.n());
     let dm = a.to_dmatrix();
-    if numerical_rank(a) < n {
+    if rank_as_given(a) < n {
         let svd = dm.clone().svd(false, true);
         let v_t = svd.v_t.expect("requested V");
         let k = (0..svd.singular_values.len())
@@ -221,7 +227,7 @@ pub fn lp_certificate(a: &StructureMatrix) -> Result<Option<Vec<f64>>> {
             Some(k) => v_t.row(k).iter().copied().collect(),
             None => null_vector_short(&dm),
         };
-        return Ok(Some(unit_inf(c)));
+        return Ok(Some(unit_inf(c.into_iter())));
     }
     let mut lp = ConicProblem::new(n);
     for j in 0..m {
@@ -230,7 +236,7 @@ pub fn lp_certificate(a: &StructureMatrix) -> Result<Option<Vec<f64>>> {
     let sum: Vec<f64> = (0..n).map(|i| (0..m).map(|j| a.get(j, i)).sum()).collect();
     lp.eq(&sum, 1.0);
     let sol = lp.solve()?;
-    Ok((sol.status == ConicStatus::Optimal).then(|| unit_inf(sol.x)))
+    Ok((sol.status == ConicStatus::Optimal).then(|| unit_inf(sol.x.into_iter())))
 }
 
 /// A unit null vector of a wide (m < n) matrix: the unit vector e_i with the largest residual
@@ -250,15 +256,6 @@ fn null_vector_short(dm: &nalgebra::DMatrix<f64>) -> Vec<f64> {
         .collect()
 }
 
-fn unit_inf(c: Vec<f64>) -> Vec<f64> {
-    let top = c.iter().fold(0.0f64, |t, x| t.max(x.abs()));
-    if top > 0.0 {
-        c.iter().map(|x| x / top).collect()
-    } else {
-        c
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -276,6 +273,7 @@ mod tests {
             .collect();
         let a = StructureMatrix::from_rows(&rows).unwrap();
         assert_eq!(numerical_rank(&a), 3);
+        assert_eq!(rank_as_given(&a), 3);
         assert_eq!(independent_joints(&a).len(), 3);
         assert!(!JointEquations::new(&a).consistent(&[1.0, 0.0, 0.0, 0.0]));
         assert!(!reachable(&a, &[1.0, 0.0, 0.0, 0.0]).unwrap());

@@ -8,6 +8,7 @@
 //!   Lemma 3 with its margin;
 //! - [`diagnosis`]: why an infeasible structure fails (Lemmas 5, 8, eqs 26-28);
 //! - [`passive`]: active and passive tendons;
+//! - [`scaled`]: the equilibrated matrix every verdict is decided on (scale-free verdicts);
 //! - [`report`]: [`check`], the whole report of `tendon check`.
 
 pub mod diagnosis;
@@ -16,8 +17,9 @@ pub mod exact;
 pub mod lp;
 pub mod passive;
 pub mod report;
+pub mod scaled;
 
 pub use diagnosis::{Infeasibility, Reason};
 pub use directions::{DirectionTable, is_feasible_exact, vector_index};
 pub use exact::{exact_certificate, is_feasible_general};
-pub use report::{FeasibilityReport, Method, check, is_feasible};
+pub use report::{FeasibilityReport, Method, check, check_with_progress, is_feasible};

@@ -3,6 +3,7 @@
 
 use super::diagnosis::{Infeasibility, diagnose};
 use super::directions::{DirectionTable, MAX_TABLE_JOINTS, vector_index};
+use super::scaled::Scaled;
 use super::{exact, lp, passive};
 use crate::error::{Result, TendonError};
 use crate::matrix::{MatrixWarning, NormalizedMatrix, StructureMatrix, warnings};
@@ -16,7 +17,8 @@ pub enum Method {
     ExactTable,
     /// Normalized, n > 5: the general exact path ([`exact::exact_certificate`]).
     ExactGeneral,
-    /// Real entries (or a normalized matrix too large for the exact paths): Lemma 3 by LP.
+    /// Real entries that are no rescaled sign matrix (or a normalized matrix too large for the
+    /// exact paths): Lemma 3 by LP on the equilibrated matrix.
     Lp,
 }
 
@@ -29,13 +31,18 @@ pub struct FeasibilityReport {
     pub m: usize,
     /// Ludvig Def. 1: every joint torque is producible with tendon forces f ≥ 0.
     pub feasible: bool,
-    /// rank A (exact for normalized matrices, SVD otherwise).
+    /// rank A (exact for normalized matrices and rescaled ones, SVD of the equilibrated matrix
+    /// otherwise).
     pub rank: usize,
-    /// The margin of Lemma 3 ([`lp::margin`]): max t with Aᵀh = 0, t ≤ h, ‖h‖∞ ≤ 1; 0 when
-    /// rank A < n. Feasible ⇔ margin > 0 (> [`lp::MARGIN_TOL`] numerically).
+    /// The margin of Lemma 3 ([`lp::margin`]) of the equilibrated matrix `Â = D_r A D_c`
+    /// ([`super::scaled`]): max t with Âᵀĥ = 0, t ≤ ĥ, ‖ĥ‖∞ ≤ 1; 0 when rank A < n.
+    /// Dimensionless and unchanged when joints or tendons are rescaled; for a normalized A,
+    /// `Â = A` and this is the margin of A itself. Feasible ⇔ margin > 0 (> [`lp::MARGIN_TOL`]
+    /// numerically).
     pub margin: f64,
-    /// The optimal h of the margin LP when feasible (strictly positive null vector of Aᵀ,
-    /// ‖h‖∞ = 1), else `None`.
+    /// When feasible, a strictly positive null vector of Aᵀ in A's units, `h = D_r ĥ` from the
+    /// optimal ĥ of the margin LP, scaled to ‖h‖∞ = 1 (for a normalized A the optimal h itself);
+    /// else `None`.
     pub null_vector: Option<Vec<f64>>,
     /// 0-based tendons whose removal keeps the structure feasible (section 5.1).
     pub passive_tendons: Vec<usize>,
@@ -43,7 +50,8 @@ pub struct FeasibilityReport {
     pub active_tendons: Vec<usize>,
     /// Why not feasible; `None` when feasible.
     pub reason: Option<Infeasibility>,
-    /// `c ≠ 0` with `A c ≥ 0` when infeasible: no torque τ with c·τ < 0 is producible.
+    /// `c ≠ 0` with `A c ≥ 0` when infeasible, in A's units (`c = D_c ĉ`, ‖c‖∞ = 1 unless A is
+    /// normalized): no torque τ with c·τ < 0 is producible.
     pub certificate: Option<Vec<f64>>,
     /// Zero rows and parallel (equal) rows.
     pub warnings: Vec<MatrixWarning>,
@@ -53,24 +61,37 @@ pub struct FeasibilityReport {
     pub method: Method,
 }
 
-/// Feasibility: exact when `a` is normalized (table for n ≤ 5, general exact path otherwise),
-/// Lemma 3 by LP for real entries.
+/// Feasibility, decided on the equilibrated matrix `Â` ([`super::scaled`]): exact when `Â` is
+/// a sign matrix (table for n ≤ 5, general exact path otherwise), Lemma 3 by LP otherwise.
 pub fn is_feasible(a: &StructureMatrix) -> Result<bool> {
-    if a.is_normalized() {
-        match exact_certificate(&a.to_normalized()?) {
-            Ok((c, _)) => return Ok(c.is_none()),
+    let hat = Scaled::new(a).hat;
+    if hat.is_normalized() {
+        match super::directions::is_feasible_exact(&hat.to_normalized()?) {
+            Ok(verdict) => return Ok(verdict),
             Err(TendonError::TooLarge(_)) => {}
             Err(e) => return Err(e),
         }
     }
-    lp::is_feasible_lemma3(a)
+    lp::lemma3_as_given(&hat)
 }
 
-/// The full report for `a` (see [`FeasibilityReport`]).
+/// The full report for `a` (see [`FeasibilityReport`]), decided on the equilibrated matrix `Â`
+/// ([`super::scaled`]) and reported in `a`'s units.
 pub fn check(a: &StructureMatrix) -> Result<FeasibilityReport> {
+    check_with_progress(a, &mut |_, _| {})
+}
+
+/// [`check`], calling `progress(done, total)` during the passive-tendon scan (one step per
+/// tendon), the part whose cost grows with m.
+pub fn check_with_progress(
+    a: &StructureMatrix,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<FeasibilityReport> {
     let (m, n) = (a.m(), a.n());
-    let exact = if a.is_normalized() {
-        let na = a.to_normalized()?;
+    let scaled = Scaled::new(a);
+    let hat = &scaled.hat;
+    let exact = if hat.is_normalized() {
+        let na = hat.to_normalized()?;
         match exact_report(&na) {
             Ok(r) => Some(r),
             Err(TendonError::TooLarge(_)) => None,
@@ -79,28 +100,35 @@ pub fn check(a: &StructureMatrix) -> Result<FeasibilityReport> {
     } else {
         None
     };
-    let (feasible, rank, certificate, passive_tendons, method) = match exact {
-        Some(r) => r,
-        None => lp_report(a)?,
-    };
-    let lp_margin = if rank == n {
-        Some(lp::margin(a)?)
-    } else {
-        None
+    let (feasible, rank, certificate, passive_tendons, method, lp_margin) = match exact {
+        Some((feasible, rank, certificate, passive, method)) => {
+            let lp_margin = if rank == n {
+                Some(lp::margin(hat)?)
+            } else {
+                None
+            };
+            (feasible, rank, certificate, passive, method, lp_margin)
+        }
+        None => lp_report(hat, progress)?,
     };
     let margin = lp_margin.as_ref().map_or(0.0, |mg| mg.margin);
-    let null_vector = lp_margin.filter(|_| feasible).map(|mg| mg.null_vector);
-    let reason = certificate.as_ref().map(|c| {
+    let null_vector = lp_margin
+        .filter(|_| feasible)
+        .map(|mg| scaled.null_vector(&mg.null_vector));
+    let mut reason = None;
+    let certificate = certificate.map(|c_hat| {
         let ac: Vec<f64> = (0..m)
-            .map(|j| a.row(j).iter().zip(c).map(|(x, y)| x * y).sum())
+            .map(|j| hat.row(j).iter().zip(&c_hat).map(|(x, y)| x * y).sum())
             .collect();
-        let scale = a
+        let scale = hat
             .to_rows()
             .iter()
             .flatten()
             .fold(0.0f64, |s, x| s.max(x.abs()));
         let ac_zero = ac.iter().all(|x| x.abs() <= 1e-9 * scale.max(1.0));
-        diagnose(m, n, rank, &column_signs(a), c, ac_zero)
+        let c = scaled.certificate(&c_hat);
+        reason = Some(diagnose(m, n, rank, &column_signs(a), &c, ac_zero));
+        c
     });
     let active_tendons = passive::active_tendons(m, &passive_tendons);
     Ok(FeasibilityReport {
@@ -172,25 +200,74 @@ fn without_row(a: &NormalizedMatrix, j: usize) -> Result<NormalizedMatrix> {
     NormalizedMatrix::from_rows(&rows)
 }
 
-fn lp_report(a: &StructureMatrix) -> Result<Parts> {
-    let rank = lp::numerical_rank(a);
-    let feasible = lp::is_feasible_lemma3(a)?;
+/// The LP parts of the report for an equilibrated `a`, with the margin LP when rank `a` = n.
+/// The certificate is polished ([`polish`]). The passive tendons come from the margin LP's
+/// strictly positive null vector ([`passive::passive_from_null_vector`]).
+fn lp_report(
+    a: &StructureMatrix,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<(
+    bool,
+    usize,
+    Option<Vec<f64>>,
+    Vec<usize>,
+    Method,
+    Option<lp::Margin>,
+)> {
+    let rank = lp::rank_as_given(a);
+    let margin = if rank == a.n() {
+        Some(lp::margin(a)?)
+    } else {
+        None
+    };
+    let feasible = margin.as_ref().is_some_and(|mg| mg.margin > lp::MARGIN_TOL);
     let certificate = if feasible {
         None
     } else {
-        lp::lp_certificate(a)?
+        lp::lp_certificate(a)?.map(|c| polish(a, c))
     };
-    let passive = passive::passive_tendons(a.m(), feasible, |j| {
-        if a.m() <= a.n() + 1 {
-            return Ok(false);
+    let passive = match &margin {
+        Some(mg) if feasible => passive::passive_from_null_vector(a, &mg.null_vector, progress)?,
+        _ => Vec::new(),
+    };
+    Ok((feasible, rank, certificate, passive, Method::Lp, margin))
+}
+
+/// Removes the solver noise from an LP certificate `c` (`A c ≥ 0` up to about 1e-8) of an
+/// equilibrated `A`, which the column scales of the original matrix would otherwise magnify
+/// into entries that spoil `A c ≥ 0` there: `c` is projected onto the null space of its tight
+/// rows ((A c)_j ≤ 1e-7·‖a_j‖₁), which makes them exactly 0 up to round-off, and entries below
+/// 1e-12 of the largest are set to 0. The polished vector is kept when it is still a
+/// certificate (`A c ≥ −1e-9·‖a_j‖₁` row by row, `c ≠ 0`), otherwise `c` with only its zeroed
+/// noise.
+fn polish(a: &StructureMatrix, c: Vec<f64>) -> Vec<f64> {
+    let (m, n) = (a.m(), a.n());
+    let reach: Vec<f64> = (0..m)
+        .map(|j| a.row(j).iter().map(|x| x.abs()).sum())
+        .collect();
+    let ac = |c: &[f64], j: usize| -> f64 { a.row(j).iter().zip(c).map(|(x, y)| x * y).sum() };
+    let clean = |c: Vec<f64>| -> Vec<f64> {
+        let top = c.iter().fold(0.0f64, |t, x| t.max(x.abs()));
+        c.iter()
+            .map(|&x| if x.abs() <= 1e-12 * top { 0.0 } else { x / top })
+            .collect()
+    };
+    let tight: Vec<usize> = (0..m).filter(|&j| ac(&c, j) <= 1e-7 * reach[j]).collect();
+    let projected = if tight.is_empty() {
+        c.clone()
+    } else {
+        let b = nalgebra::DMatrix::from_fn(tight.len(), n, |r, i| a.get(tight[r], i));
+        let basis = crate::linalg::null_space(&b);
+        let v = nalgebra::DVector::from_column_slice(&c);
+        (&basis * (basis.transpose() * v)).as_slice().to_vec()
+    };
+    if projected.iter().any(|x| x.abs() > 1e-6) {
+        let p = clean(projected);
+        if (0..m).all(|j| ac(&p, j) >= -1e-9 * reach[j]) {
+            return p;
         }
-        let rows: Vec<Vec<f64>> = (0..a.m())
-            .filter(|&k| k != j)
-            .map(|k| a.row(k).to_vec())
-            .collect();
-        lp::is_feasible_lemma3(&StructureMatrix::from_rows(&rows)?)
-    })?;
-    Ok((feasible, rank, certificate, passive, Method::Lp))
+    }
+    clean(c)
 }
 
 /// (has a positive entry, has a negative entry) of every joint column (Lemma 5).
