@@ -3,7 +3,9 @@
 //! three-finger hand of section VI.
 
 use tendon_core::tension::synthetic::{Shape, instance};
-use tendon_core::tension::{Settings, Status, TensionOptimizer, max_margin};
+use tendon_core::tension::{
+    ContactSpec, ProblemLayout, Settings, Status, TendonSpec, TensionOptimizer, max_margin,
+};
 
 #[derive(Default, Debug)]
 struct Tally {
@@ -77,6 +79,159 @@ fn barrier_agrees_with_clarabel_on_hand_sized_instances() {
     };
     let t = cross_check(&shape, 0..12);
     assert!(t.wide >= 3 && t.infeasible >= 3, "{t:?}");
+}
+
+/// The largest exact constraint value of Tables I/II at f̄ (no smoothing), computed here from
+/// the layout's specs.
+fn exact_max_sigma(layout: &tendon_core::tension::ProblemLayout, fbar: &[f64]) -> f64 {
+    let mut worst = f64::NEG_INFINITY;
+    for c in &layout.contacts {
+        let u: Vec<f64> = c.index.iter().map(|&i| fbar[i]).collect();
+        let nf = if u.len() == 1 { 1 } else { 3 };
+        let fz = u[nf - 1];
+        let norm = u[..nf].iter().map(|x| x * x).sum::<f64>().sqrt();
+        if let Some(f_max) = c.f_max {
+            worst = worst.max(norm - f_max);
+        }
+        worst = worst.max(c.f_min - fz);
+        if nf == 3 {
+            let alpha = 1.0 / (1.0 + c.mu * c.mu).sqrt();
+            let torsion = if u.len() == 4 {
+                c.torsion.unwrap_or(1.0 / c.mu) * u[3].abs()
+            } else {
+                0.0
+            };
+            worst = worst.max(alpha * norm + torsion - fz);
+        }
+    }
+    for t in &layout.tendons {
+        let x = fbar[t.index];
+        if let Some(t_max) = t.t_max {
+            worst = worst.max(x - t_max);
+        }
+        worst = worst.max(t.t_min - x);
+    }
+    worst
+}
+
+/// Issue 14: a soft pad with torsion coefficient β = 250 m⁻¹ whose true friction-cone slack is
+/// −0.5 N, with the default smoothing (β·ε = 1.25 N). The status and max σ are those of the
+/// exact constraints: converged, max σ = −0.5 N (the smoothed cone would give +0.75 N).
+#[test]
+fn soft_pad_with_stiff_torsion_is_converged() {
+    let (mu, slack) = (0.5f64, -0.5);
+    let alpha = 1.0 / (1.0 + mu * mu).sqrt();
+    let fz = -slack / (1.0 - alpha);
+    // f̄ = [f_x, f_y, f_z, m, t]; the one free parameter moves the tendon only.
+    let text = format!(
+        r#"{{"particular": [0, 0, {fz}, 0, 5], "basis": [[0], [0], [0], [0], [1]], "kappa": 0.05,
+            "contacts": [{{"index": [0, 1, 2, 3], "mu": {mu}, "f_min": 0.1, "f_max": 20,
+                          "torsion": 250}}],
+            "tendons": [{{"index": 4, "t_min": 0.1, "t_max": 40}}]}}"#
+    );
+    let problem = tendon_core::tension::problem::parse_problem(&text, "pad.json").unwrap();
+    let report = problem.solve(false).unwrap();
+    assert_eq!(report.status, "converged", "{report:?}");
+    assert!(
+        (report.max_sigma - slack).abs() < 1e-9,
+        "{}",
+        report.max_sigma
+    );
+    assert!(report.violations.is_empty());
+    let contact = ContactSpec {
+        index: vec![0, 1, 2, 3],
+        mu,
+        f_min: 0.1,
+        f_max: Some(20.0),
+        torsion: Some(250.0),
+        weights: None,
+    };
+    let tendon = TendonSpec {
+        index: 4,
+        t_min: 0.1,
+        t_max: Some(40.0),
+        weights: None,
+    };
+    let layout = ProblemLayout::new(5, 1, 0.05, vec![contact], vec![tendon]);
+    let mut opt = TensionOptimizer::new(&layout, Settings::default()).unwrap();
+    let basis = nalgebra::DMatrix::from_column_slice(5, 1, &[0.0, 0.0, 0.0, 0.0, 1.0]);
+    let sol = opt
+        .solve(&[0.0, 0.0, fz, 0.0, 5.0], basis.as_view(), false)
+        .unwrap();
+    assert_eq!(sol.status, Status::Converged);
+    assert_eq!(sol.max_sigma, exact_max_sigma(&layout, &sol.fbar));
+    let cone = sol.sigma[2];
+    assert!((cone - slack).abs() < 1e-9, "{:?}", sol.sigma);
+}
+
+/// Feasible problems whose exact margin (clarabel's max-margin SOCP) is at least the smoothing's
+/// offset plus the barrier's margin κ come back converged: on 100 random instances with smoothing
+/// 0.1 (the default), 1 and 4 (offsets (α + β)·ε from 0.015 to 0.6 N, well beyond κ = 0.05 N for
+/// the larger ones); max σ is always the exact constraints' maximum, and never better than
+/// clarabel's margin. Below offset + κ the minimizer of (30) may lie outside (the exterior
+/// branch of (28) starts at −κ); the count of such instances reported infeasible is printed.
+#[test]
+fn margin_beyond_the_smoothing_offset_is_converged() {
+    let shape = Shape {
+        soft_finger: 2,
+        point: 1,
+        unconstrained: 1,
+        tendons: 4,
+        free: 4,
+        disturbance: 0.6,
+    };
+    let (mut wide, mut thin_infeasible) = ([0usize; 3], [0usize; 3]);
+    for seed in 0..100 {
+        let (layout, p, basis) = instance(&shape, seed);
+        let margin = max_margin(&layout, &p, basis.as_view()).unwrap().margin;
+        for (k, smoothing) in [0.1, 1.0, 4.0].into_iter().enumerate() {
+            let settings = Settings {
+                smoothing,
+                ..Settings::default()
+            };
+            let eps = smoothing * layout.kappa;
+            let offset = layout
+                .contacts
+                .iter()
+                .map(|c| {
+                    let alpha = 1.0 / (1.0 + c.mu * c.mu).sqrt();
+                    let beta = if c.index.len() == 4 {
+                        c.torsion.unwrap_or(1.0 / c.mu)
+                    } else {
+                        0.0
+                    };
+                    (alpha + beta) * eps
+                })
+                .fold(eps, f64::max);
+            let mut opt = TensionOptimizer::new(&layout, settings).unwrap();
+            let sol = opt.solve(&p, basis.as_view(), false).unwrap();
+            assert_eq!(
+                sol.max_sigma,
+                exact_max_sigma(&layout, &sol.fbar),
+                "seed {seed}"
+            );
+            assert!(-sol.max_sigma <= margin + 1e-6, "seed {seed}");
+            if margin >= offset && margin < offset + layout.kappa {
+                thin_infeasible[k] += usize::from(sol.status != Status::Converged);
+            }
+            if margin >= offset + layout.kappa {
+                assert_eq!(
+                    sol.status,
+                    Status::Converged,
+                    "smoothing {smoothing}, seed {seed}: margin {margin}, offset {offset}, max σ {}",
+                    sol.max_sigma
+                );
+                wide[k] += 1;
+            }
+        }
+    }
+    println!(
+        "beyond offset + κ (all converged): {wide:?}; offset ≤ margin < offset + κ and not converged: {thin_infeasible:?}"
+    );
+    assert!(
+        wide[0] >= 40 && wide[1] >= 30 && wide[2] >= 8,
+        "instances beyond offset + κ: {wide:?}"
+    );
 }
 
 mod model {

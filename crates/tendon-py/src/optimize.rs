@@ -67,6 +67,12 @@ fn solution_dict<'py>(py: Python<'py>, sol: &TensionSolution) -> PyResult<Bound<
 /// t_max, weights), margin ``kappa`` (N), optional default ``weights`` dict, ``gamma`` (Γ rows)
 /// and ``settings`` dict (max_iterations, tolerance, smoothing, armijo, regularization,
 /// warm_start_mode, max_step).
+///
+/// ``smoothing`` (default 0.1): the Newton steps minimize a cost in which ‖f‖ and |m| are
+/// smoothed to √(‖f‖² + ε²), √(m² + ε²) with ε = smoothing·κ; a smoothed constraint exceeds the
+/// exact one by at most ε (the friction cone by α·ε + β·ε), so lower it for a large torsion
+/// coefficient β. It only steers the steps: ``status``, ``max_sigma`` and ``violations`` are taken
+/// on the exact constraints of Tables I/II at the returned point.
 #[pyclass(name = "TensionOptimizer", module = "tendon")]
 pub struct PyTensionOptimizer {
     inner: Core,

@@ -39,6 +39,15 @@ PROBLEM FILES
     {\"max_iterations\", \"tolerance\", \"smoothing\", \"armijo\", \"regularization\",
     \"warm_start_mode\", \"max_step\"}}. Indices are 0-based positions in f̄ = [f; t];
     iz is the normal force, im the torsional moment.
+SETTINGS
+  max_iterations (100): Newton steps per solve. tolerance (1e-12): stop when λ²/2 ≤ tolerance·V.
+  smoothing (0.1): the Newton steps minimize a cost with ‖f‖ and |m| smoothed to √(‖f‖² + ε²),
+    √(m² + ε²), ε = smoothing·κ (N; N·m for m). A smoothed constraint exceeds the exact one by
+    at most ε (the friction cone by α·ε + β·ε), so the barrier stays that much farther from the
+    cone's edge; lower it for large torsion coefficients β. It only steers the steps: status,
+    max_sigma and violations are taken on the exact constraints of Tables I/II.
+  armijo (1e-4), regularization (1e-13, relative Levenberg shift), warm_start_mode
+    (parameters | forces), max_step (16, longest line-search step).
   Model form: {\"model\": {\"bodies\": [{\"name\", \"pose\": {\"origin\", \"rotation\" (rotation
     vector) | \"z_axis\" [+ \"x_axis\"]}, \"mass\", \"inertia\"}], \"tendons\": [{\"route\":
     [{\"body\" (0 = environment), \"point\" (in the body frame)}], \"stiffness\", \"motor\",
@@ -50,7 +59,8 @@ PROBLEM FILES
     (\"active\" = E of (23), default | \"all\" = N(Ḡ)), \"kappa\", \"weights\", \"settings\"}.
 OUTPUT (--json)
   {\"status\": converged | iteration_cap | infeasible, \"y\", \"solution\" (f̄), \"cost\",
-  \"iterations\", \"max_sigma\" (< 0 when every constraint holds), \"tensions\", \"tau\" (Γt),
+  \"iterations\", \"max_sigma\" (largest exact constraint value, < 0 when every constraint
+  holds), \"tensions\", \"tau\" (Γt),
   \"violations\": [{\"constraint\", \"kind\", \"item\", \"sigma\"}], \"residual\" (model form),
   \"margin\" (with --margin)}";
 

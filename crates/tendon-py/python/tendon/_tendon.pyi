@@ -163,7 +163,12 @@ def is_feasible(a: ArrayLike) -> bool:
 
 class TensionOptimizer:
     """Weighted-barrier tension optimizer (28)-(32), built once for f̄ of length ``dim`` = s + r
-    and ``free`` = e free parameters; contacts/tendons/weights/settings use the problem-file keys."""
+    and ``free`` = e free parameters; contacts/tendons/weights/settings use the problem-file keys.
+
+    ``settings["smoothing"]`` (default 0.1): the Newton steps minimize a cost in which ‖f‖ and
+    |m| are smoothed to √(‖f‖² + ε²), √(m² + ε²), ε = smoothing·κ; a smoothed constraint exceeds
+    the exact one by at most ε (the friction cone by α·ε + β·ε). It only steers the steps:
+    ``status``, ``max_sigma`` and ``violations`` are taken on the exact constraints."""
 
     def __init__(
         self,
