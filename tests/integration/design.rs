@@ -219,13 +219,8 @@ fn documented_example_parses_and_matches_the_defaults() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/design.toml");
     let cfg = DesignConfig::read_path(path).unwrap();
     let text = std::fs::read_to_string(path).unwrap();
-    let defaults: DesignConfig = DesignConfig::from_toml_str(
-        "[mechanism]\nlink_lengths = [0.045, 0.030, 0.025]\njoint_ranges = [[0.0, 1.5708], [0.0, 1.5708], [0.0, 1.5708]]\nmax_radius = [0.010, 0.008, 0.006]\n[task]\nkind = \"fingertip_force\"\nforce = 10.0\n[tendons]\nmax_force = 400.0\n",
-        "<defaults>",
-    )
-    .unwrap();
-    // The example states every default explicitly.
-    assert_eq!(cfg, defaults);
+    // The example sets every key to the bundled default's value, so it runs as the default does.
+    assert_eq!(cfg, DesignConfig::bundled());
     // Every key of the configuration appears in the example (set or commented out).
     let json = serde_json::to_value(DesignConfig::bundled()).unwrap();
     for (table, keys) in json.as_object().unwrap() {
@@ -233,6 +228,17 @@ fn documented_example_parses_and_matches_the_defaults() {
         for key in keys.as_object().unwrap().keys() {
             assert!(text.contains(&format!("{key} =")), "{table}.{key}");
         }
+    }
+    // ... and the optional keys the default leaves unset, commented out.
+    for key in [
+        "matrices",
+        "max_pulleys_per_joint",
+        "profile",
+        "dh",
+        "torque_min",
+        "torque_max",
+    ] {
+        assert!(text.contains(&format!("# {key} =")), "{key}");
     }
 }
 
@@ -339,4 +345,67 @@ fn tub_pc_step_4_counts_are_not_reached_by_natural_filter_settings() {
         })
         .collect();
     assert_eq!(minimal.iter().map(|(_, w)| w[0]).sum::<usize>(), 4);
+}
+
+#[test]
+fn every_design_has_ud1_and_the_weight_ranks_by_it() {
+    let mut cfg = finger();
+    cfg.filters = Default::default();
+    cfg.tendons.max_force = None;
+    let r = synthesize_structures(&cfg, sample_structures(), &NoProgress).unwrap();
+    assert!(r.designs.iter().any(|d| d.tendons > d.joints + 1));
+    for d in &r.designs {
+        let u = d.ud1.unwrap_or_else(|| panic!("{} has no UD1", d.id));
+        assert!((0.0..=1.0).contains(&u), "{}: {u}", d.id);
+        let a = nalgebra::DMatrix::from_fn(d.tendons, d.joints, |j, i| d.matrix[j][i]);
+        assert_eq!(u, tendon_core::dexterity::dexterity(&a).unwrap().ud1);
+    }
+    // With only the UD1 weight, the ranking is by UD1 over every m (no m is exempt).
+    cfg.rank = tendon_synth::design::config::Rank {
+        peak_force: 0.0,
+        total_force: 0.0,
+        modularity: 0.0,
+        distinct_radii: 0.0,
+        pulleys: 0.0,
+        ud1: 1.0,
+        ..cfg.rank
+    };
+    let r = synthesize_structures(&cfg, sample_structures(), &NoProgress).unwrap();
+    let ud: Vec<f64> = r.designs.iter().map(|d| d.ud1.unwrap()).collect();
+    assert!(ud.windows(2).all(|w| w[0] >= w[1]), "{ud:?}");
+}
+
+#[test]
+fn step_5_estimate_counts_the_evaluations() {
+    let mut cfg = finger();
+    cfg.filters = Default::default();
+    let plan = tendon_synth::design::plan_structures(&cfg, sample_structures()).unwrap();
+    let e = plan.estimate().clone();
+    assert!(e.seconds_per_evaluation > 0.0 && e.seconds > 0.0, "{e:?}");
+    assert_eq!(e.structures, 4);
+    let r = plan.run(&NoProgress).unwrap();
+    assert_eq!(r.estimate, e);
+    let done: u64 = r.designs.iter().map(|d| d.evaluations).sum();
+    // Exhaustive searches are counted exactly; coordinate descent within a factor of 2.
+    let ratio = e.evaluations / done as f64;
+    assert!(
+        (0.5..=2.0).contains(&ratio),
+        "estimated {} done {done}",
+        e.evaluations
+    );
+    let exact: Vec<_> = r.designs.iter().filter(|d| d.exhaustive).collect();
+    assert!(!exact.is_empty());
+    assert!(e.summary().contains("4 admissible structures"));
+    // Over the limit the estimate asks for force.
+    let long = tendon_synth::design::WorkEstimate {
+        seconds: 3600.0,
+        ..e
+    };
+    assert!(
+        long.check(false)
+            .unwrap_err()
+            .to_string()
+            .contains("--force")
+    );
+    assert!(long.check(true).is_ok());
 }

@@ -209,3 +209,57 @@ fn feasible_counts_equal_brute_force_with_the_lp_check() {
         is_feasible_lemma3(&StructureMatrix::from(a)).unwrap()
     });
 }
+
+/// Largest and smallest part over the mean.
+fn spread(parts: &[u64]) -> (f64, f64) {
+    let mean = parts.iter().sum::<u64>() as f64 / parts.len() as f64;
+    let max = *parts.iter().max().unwrap() as f64;
+    let min = *parts.iter().min().unwrap() as f64;
+    (max / mean, min / mean)
+}
+
+#[test]
+fn shards_hold_near_equal_work() {
+    // Counting (every class) and streaming (feasible classes only) prune differently, so both
+    // partitions are checked. (`examples/shard_balance.rs` measures n = 4, m = 7, K = 200.)
+    for (n, m, k) in [(4usize, 5usize, 50usize), (3, 7, 20)] {
+        let parts: Vec<_> = (0..k)
+            .map(|i| {
+                let spec = EnumerationSpec {
+                    shard: Shard::new(i, k).unwrap(),
+                    ..EnumerationSpec::new(n, m)
+                };
+                enumerate::count(&spec, &|_| {}).unwrap()
+            })
+            .collect();
+        let merged = merge_counts(&parts).unwrap();
+        let b = burnside::counts(n, m).unwrap();
+        assert_eq!((merged.classes, merged.subsets), (b.classes, b.subsets));
+        let (max, min) = spread(&parts.iter().map(|c| c.classes).collect::<Vec<_>>());
+        eprintln!("n={n} m={m} K={k}: classes largest/mean {max:.3}, smallest/mean {min:.3}");
+        assert!(
+            max <= 2.0,
+            "n={n} m={m} K={k}: largest shard {max:.3} x the mean"
+        );
+        let feasible: Vec<u64> = (0..k)
+            .map(|i| {
+                let spec = EnumerationSpec {
+                    shard: Shard::new(i, k).unwrap(),
+                    ..EnumerationSpec::new(n, m)
+                };
+                let mut c = 0;
+                enumerate::enumerate_classes(&spec, |_| c += 1).unwrap();
+                c
+            })
+            .collect();
+        assert_eq!(feasible.iter().sum::<u64>(), merged.feasible_classes);
+        let (max, min) = spread(&feasible);
+        eprintln!(
+            "n={n} m={m} K={k}: feasible classes largest/mean {max:.3}, smallest/mean {min:.3}"
+        );
+        assert!(
+            max <= 2.0,
+            "n={n} m={m} K={k}: largest feasible shard {max:.3} x the mean"
+        );
+    }
+}

@@ -55,5 +55,7 @@ def test_dask_example():
     sys.path.insert(0, str(EXAMPLES))
     import dask_shards
 
-    counts = dask_shards.main(3, 5, 4, processes=False)
-    assert counts == tendon.enumerate(3, 5, count=True)
+    whole = tendon.enumerate(3, 5, count=True)
+    assert dask_shards.main(3, 5, 4, processes=False) == whole
+    # Worker processes: the shards are pickled to other interpreters and run there.
+    assert dask_shards.main(3, 5, 4, processes=True) == whole

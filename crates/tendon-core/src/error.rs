@@ -8,8 +8,9 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum TendonError {
-    /// Input text that is not a matrix (bad JSON, a token that is not a number).
-    #[error("{source_name}:{line}: {message}")]
+    /// Input text that is not a matrix (bad JSON, a token that is not a number); shown as
+    /// `source:line: message`, or `source: message` when the line is unknown (0).
+    #[error("{source_name}{}: {message}", line_suffix(.line))]
     Parse {
         /// File name, or `<stdin>` / `<input>`.
         source_name: String,
@@ -94,6 +95,15 @@ pub enum TendonError {
         /// The OS message.
         message: String,
     },
+}
+
+/// `":{line}"`, or nothing for an unknown line (0).
+fn line_suffix(line: &usize) -> String {
+    if *line > 0 {
+        format!(":{line}")
+    } else {
+        String::new()
+    }
 }
 
 /// Result with [`TendonError`].

@@ -8,6 +8,7 @@ any batch system (``tendon enumerate --dof N --tendons M --shard I/K --count --j
     python dask_shards.py 4 6 8      # n = 4 joints, m = 6 tendons, 8 shards
 """
 
+import operator
 import sys
 
 import tendon
@@ -16,7 +17,9 @@ import tendon
 def count_on_cluster(client, n, m, shards):
     """Counts of n joints and m tendons, computed as `shards` parts on a dask client."""
     parts = tendon.Shard.split(n, m, shards)
-    futures = client.map(lambda shard: shard.run(), parts)
+    # `methodcaller` pickles by reference to the standard library, so worker processes need only
+    # the installed `tendon` package (a function defined in this file would need it on their path).
+    futures = client.map(operator.methodcaller("run"), parts)
     return tendon.merge_counts(client.gather(futures))
 
 

@@ -44,9 +44,9 @@ pub struct Args {
     /// Also compute the global measures UD_g, UF_g, GUD_g (eqs 37-39).
     #[arg(long)]
     pub global: bool,
-    /// Rotations drawn on SO(3) for the global measures.
-    #[arg(long, default_value_t = 20000)]
-    pub samples: usize,
+    /// Rotations drawn on SO(3) for the global measures (at least 1).
+    #[arg(long, default_value_t = 20000, value_parser = clap::value_parser!(u64).range(1..))]
+    pub samples: u64,
     /// Reproduce Tables 1-3 (Powell optimization), printed as markdown (or JSON).
     #[arg(long)]
     pub tables: bool,
@@ -98,7 +98,7 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
     let mut v = serde_json::to_value(&d)?;
     v["radius"] = serde_json::to_value(&radius)?;
     if let (Some(m), true) = (&mech, args.global) {
-        let g = spherical_global(m, &so3_samples(args.samples), true)?;
+        let g = spherical_global(m, &so3_samples(args.samples as usize), true)?;
         for (k, val) in serde_json::to_value(&g)?.as_object().into_iter().flatten() {
             v[k] = val.clone();
         }
@@ -125,7 +125,7 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
 
 fn run_tables(args: &Args, global: Global) -> Result<(), CliError> {
     let pb = bar(global, 1, "Tables 1-3 (Powell)");
-    let t = tables::tables(args.samples)?;
+    let t = tables::tables(args.samples as usize)?;
     pb.finish_and_clear();
     if let Some(dir) = &args.plots {
         std::fs::create_dir_all(dir)?;
@@ -134,7 +134,7 @@ fn run_tables(args: &Args, global: Global) -> Result<(), CliError> {
             figures::crank_svg(361)?.as_bytes(),
         )?;
         let pb = bar(global, 1, "Figs. 5-6 grid");
-        let (axis, ud, uf) = figures::global_grid(args.grid, args.samples)?;
+        let (axis, ud, uf) = figures::global_grid(args.grid, args.samples as usize)?;
         pb.finish_and_clear();
         let marks: Vec<(f64, f64, String)> = t
             .rows

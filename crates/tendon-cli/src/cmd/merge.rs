@@ -16,6 +16,10 @@ pub struct Args {
     /// Shard outputs: all counts (JSON) or all class streams (JSON lines).
     #[arg(required = true)]
     pub files: Vec<String>,
+    /// Accepted like on every other command: the output is JSON (counts) or JSON lines (classes)
+    /// in any case.
+    #[arg(long)]
+    pub json: bool,
 }
 
 fn read(path: &str) -> Result<String, CliError> {

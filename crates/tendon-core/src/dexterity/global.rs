@@ -8,7 +8,7 @@
 
 use super::measures::dexterity;
 use super::spherical::{Spherical, euler_angles};
-use crate::error::Result;
+use crate::error::{Result, TendonError};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion};
 use serde::Serialize;
 
@@ -57,6 +57,11 @@ pub fn spherical_global(
     rotations: &[Matrix3<f64>],
     gradient: bool,
 ) -> Result<GlobalMeasures> {
+    if rotations.is_empty() {
+        return Err(TendonError::InvalidArgument(
+            "the global measures need at least one sampled rotation".into(),
+        ));
+    }
     let (mut ud, mut uf, mut gud, mut count) = (0.0, 0.0, 0.0f64, 0usize);
     for r in rotations {
         let e = euler_angles(r);

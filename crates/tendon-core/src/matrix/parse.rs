@@ -91,8 +91,20 @@ fn parse_json(text: &str, source_name: &str) -> Result<StructureMatrix> {
         message: format!("bad name fields: {e}"),
     })?;
     a.name = names.name;
-    a.set_joint_names(names.joint_names)?;
-    a.set_tendon_names(names.tendon_names)?;
+    let in_file = |e: TendonError| match e {
+        TendonError::Dimension {
+            what,
+            expected,
+            found,
+        } => TendonError::Dimension {
+            what: format!("{source_name}: {what} (one per joint / tendon)"),
+            expected,
+            found,
+        },
+        e => e,
+    };
+    a.set_joint_names(names.joint_names).map_err(in_file)?;
+    a.set_tendon_names(names.tendon_names).map_err(in_file)?;
     Ok(a)
 }
 
@@ -218,7 +230,14 @@ mod tests {
 
     #[test]
     fn names_must_match_the_shape() {
-        let e = parse_str(r#"{"matrix": [[1,-1]], "joint_names": ["a"]}"#, "x").unwrap_err();
+        let e = parse_str(r#"{"matrix": [[1,-1]], "joint_names": ["a"]}"#, "x.json").unwrap_err();
         assert!(matches!(e, TendonError::Dimension { .. }));
+        let text = e.to_string();
+        assert!(
+            text.contains("x.json: joint_names") && text.contains("expected 2, found 1"),
+            "{text}"
+        );
+        let e = parse_str(r#"{"matrix": [[1,-1]], "tendon_names": []}"#, "y.json").unwrap_err();
+        assert!(e.to_string().contains("y.json: tendon_names"), "{e}");
     }
 }

@@ -1,6 +1,6 @@
 //! One design and its figures of merit (Ludvig section 7, Step 5 criteria): the worst-case largest
 //! tendon force (mass criterion, eq 43), per-tendon peak forces and their sum and spread (modularity),
-//! distinct radii (cost), pulley counts, and UD1 for m = n + 1.
+//! distinct radii (cost), pulley counts, and the unilateral dexterity UD1 of every design.
 
 use super::config::DesignConfig;
 use super::filters::symmetry_ratio;
@@ -50,8 +50,11 @@ pub struct Design {
     pub degenerate_pulleys: usize,
     /// Symmetry figure of the normalized structure (largest `F*(τ)/F*(−τ)`, unit radii).
     pub symmetry_ratio: f64,
-    /// Unilateral dexterity UD1 (Kurtz & Hayward eq 26) of the real structure matrix `A` as the
-    /// Jacobian, for m = n + 1; null otherwise.
+    /// Unilateral dexterity UD1 of the real structure matrix `A` as the Jacobian, in [0, 1]: Kurtz
+    /// & Hayward's eq 26 for m = n + 1, and for m > n + 1 its extension computed by `tendon
+    /// dexterity` (the bias `ĥ` of the null space of `Aᵀ` that maximizes `min ĥᵢ`, scale `√(m+1)`;
+    /// see `tendon_core::dexterity::measures`), which equals eq 26 at m = n + 1. Set for every
+    /// design (kept an option for the JSON contract).
     pub ud1: Option<f64>,
     /// `peak_force ≤ tendons.max_force`.
     pub within_limit: bool,
@@ -132,11 +135,7 @@ pub fn figures(
         degenerate_pulleys: count.total - count.total_nondegenerate,
         pulleys_per_joint: count.per_joint_nondegenerate,
         symmetry_ratio: symmetry_ratio(signs)?,
-        ud1: if m == n + 1 {
-            Some(tendon_core::dexterity::ud1(a)?)
-        } else {
-            None
-        },
+        ud1: Some(tendon_core::dexterity::ud1(a)?),
         within_limit: cfg.tendons.max_force.is_none_or(|l| peak <= l),
         score: 0.0,
         exhaustive: geometry.exhaustive,

@@ -9,8 +9,11 @@
 //!
 //! [`synthesize`] runs everything from a [`DesignConfig`]; [`synthesize_structures`] takes the
 //! candidate structures (feasible, pairwise non-isomorphic normalized matrices) from the caller.
+//! Both are a [`plan`] (Steps 1-4 and the [`WorkEstimate`] of Step 5, [`estimate`]) followed by
+//! [`Plan::run`], so that a driver can show the estimate, or refuse the job, before Step 5 starts.
 
 pub mod config;
+pub mod estimate;
 pub mod figures;
 pub mod filters;
 pub mod force;
@@ -22,6 +25,7 @@ pub mod svg;
 pub mod task;
 
 pub use config::DesignConfig;
+pub use estimate::WorkEstimate;
 pub use figures::Design;
 pub use filters::{Admissible, FilterStage, admissible};
 
@@ -57,6 +61,8 @@ pub struct SynthReport {
     pub candidates: usize,
     /// Survivors after each Step 4 filter.
     pub filters: Vec<FilterStage>,
+    /// The estimate of Step 5 made before it ran (compare `evaluations` with the designs' sum).
+    pub estimate: WorkEstimate,
     /// Every admissible design, best first.
     pub designs: Vec<Design>,
 }
@@ -80,18 +86,24 @@ pub fn candidates(cfg: &DesignConfig, progress: &dyn Progress) -> Result<Vec<Nor
     Ok(out)
 }
 
-/// Runs Algorithm 4 on the configuration.
-pub fn synthesize(cfg: &DesignConfig, progress: &dyn Progress) -> Result<SynthReport> {
-    cfg.validate()?;
-    synthesize_structures(cfg, candidates(cfg, progress)?, progress)
+/// Steps 1-4 done and Step 5 estimated: what [`Plan::run`] will optimize.
+pub struct Plan {
+    config: DesignConfig,
+    candidates: usize,
+    admissible: Admissible,
+    task: TaskModel,
+    estimate: WorkEstimate,
 }
 
-/// Steps 4-5 on given candidate structures (each n = the mechanism's joints).
-pub fn synthesize_structures(
-    cfg: &DesignConfig,
-    structures: Vec<NormalizedMatrix>,
-    progress: &dyn Progress,
-) -> Result<SynthReport> {
+/// Steps 1-4 of the configuration and the estimate of Step 5.
+pub fn plan(cfg: &DesignConfig, progress: &dyn Progress) -> Result<Plan> {
+    cfg.validate()?;
+    plan_structures(cfg, candidates(cfg, progress)?)
+}
+
+/// Step 4 on given candidate structures (each n = the mechanism's joints) and the estimate of
+/// Step 5.
+pub fn plan_structures(cfg: &DesignConfig, structures: Vec<NormalizedMatrix>) -> Result<Plan> {
     cfg.validate()?;
     let n = cfg.n();
     if let Some(k) = structures.iter().position(|a| a.n() != n) {
@@ -102,34 +114,75 @@ pub fn synthesize_structures(
         });
     }
     let candidates = structures.len();
-    let adm = admissible(structures, &cfg.filters)?;
+    let admissible = admissible(structures, &cfg.filters)?;
     let task = TaskModel::from_config(cfg);
-    let mut index_by_m = std::collections::BTreeMap::new();
-    let indexed: Vec<(usize, &NormalizedMatrix)> = adm
-        .structures
-        .iter()
-        .map(|a| {
-            let k = index_by_m.entry(a.m()).or_insert(0);
-            *k += 1;
-            (*k - 1, a)
-        })
-        .collect();
-    progress.start("geometry", indexed.len() as u64);
-    let mut designs = indexed
-        .par_iter()
-        .map(|&(k, a)| {
-            let problem = GeometryProblem::new(a, cfg, &task);
-            let geometry = problem.optimize(&cfg.optimizer)?;
-            let d = figures::figures(a, k, &geometry, &task, cfg);
-            progress.advance(1);
-            d
-        })
-        .collect::<Result<Vec<_>>>()?;
-    rank::rank(&mut designs, &cfg.rank);
-    Ok(SynthReport {
+    let estimate = WorkEstimate::new(cfg, &task, &admissible.structures);
+    Ok(Plan {
         config: cfg.clone(),
         candidates,
-        filters: adm.stages,
-        designs,
+        admissible,
+        task,
+        estimate,
     })
+}
+
+impl Plan {
+    /// The estimate of Step 5.
+    pub fn estimate(&self) -> &WorkEstimate {
+        &self.estimate
+    }
+
+    /// Step 5: optimizes the radii of every admissible structure and ranks the designs.
+    pub fn run(self, progress: &dyn Progress) -> Result<SynthReport> {
+        let Plan {
+            config: cfg,
+            candidates,
+            admissible: adm,
+            task,
+            estimate,
+        } = self;
+        let mut index_by_m = std::collections::BTreeMap::new();
+        let indexed: Vec<(usize, &NormalizedMatrix)> = adm
+            .structures
+            .iter()
+            .map(|a| {
+                let k = index_by_m.entry(a.m()).or_insert(0);
+                *k += 1;
+                (*k - 1, a)
+            })
+            .collect();
+        progress.start("geometry", indexed.len() as u64);
+        let mut designs = indexed
+            .par_iter()
+            .map(|&(k, a)| {
+                let problem = GeometryProblem::new(a, &cfg, &task);
+                let geometry = problem.optimize(&cfg.optimizer)?;
+                let d = figures::figures(a, k, &geometry, &task, &cfg);
+                progress.advance(1);
+                d
+            })
+            .collect::<Result<Vec<_>>>()?;
+        rank::rank(&mut designs, &cfg.rank);
+        Ok(SynthReport {
+            config: cfg,
+            candidates,
+            filters: adm.stages,
+            estimate,
+            designs,
+        })
+    }
+}
+
+/// Runs Algorithm 4 on the configuration (no size check: see [`Plan::estimate`]).
+pub fn synthesize(cfg: &DesignConfig, progress: &dyn Progress) -> Result<SynthReport> {
+    plan(cfg, progress)?.run(progress)
+}
+
+/// Steps 4-5 on given candidate structures (each n = the mechanism's joints).
+pub fn synthesize_structures(
+    cfg: &DesignConfig,
+    structures: Vec<NormalizedMatrix>,
+    progress: &dyn Progress,
+) -> Result<SynthReport> {
+    plan_structures(cfg, structures)?.run(progress)
 }

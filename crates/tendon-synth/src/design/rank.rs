@@ -6,8 +6,9 @@
 //!       + w_radii · distinct/distinct_min + w_pulleys · pulleys/pulleys_min + w_ud1 · (1 − UD1)
 //! ```
 //!
-//! (the UD1 term only for designs that have UD1, i.e. m = n + 1). Designs within the tendon force
-//! limit come first; ties are broken by fewer tendons, then by enumeration order.
+//! (UD1 is set for every design: eq 26 of Kurtz & Hayward for m = n + 1 and its extension to
+//! m > n + 1, see [`Design::ud1`], so the term compares designs of every m alike). Designs within
+//! the tendon force limit come first; ties are broken by fewer tendons, then by enumeration order.
 
 use super::config::Rank;
 use super::figures::Design;

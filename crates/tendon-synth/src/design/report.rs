@@ -122,7 +122,8 @@ fn task_text(report: &SynthReport) -> String {
 }
 
 /// Writes `report.json`, `report.md` and the SVGs of the top `top` designs into `dir` (created if
-/// missing); returns the paths written.
+/// missing), and removes the `design-*.svg` of an earlier report there, so that `dir` holds one
+/// complete report; returns the paths written.
 pub fn write(report: &mut SynthReport, dir: &Path, top: usize) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).map_err(|e| TendonError::Io {
         path: dir.display().to_string(),
@@ -152,5 +153,25 @@ pub fn write(report: &mut SynthReport, dir: &Path, top: usize) -> Result<Vec<Pat
         write_atomic(&path, text.as_bytes())?;
         written.push(path);
     }
+    remove_stale_schematics(dir, &written)?;
     Ok(written)
+}
+
+/// Removes the files `design-*.svg` in `dir` that are not among `written` (an earlier report's).
+fn remove_stale_schematics(dir: &Path, written: &[PathBuf]) -> Result<()> {
+    let io = |e: std::io::Error| TendonError::Io {
+        path: dir.display().to_string(),
+        message: e.to_string(),
+    };
+    for entry in std::fs::read_dir(dir).map_err(io)? {
+        let path = entry.map_err(io)?.path();
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        if name.starts_with("design-") && name.ends_with(".svg") && !written.contains(&path) {
+            std::fs::remove_file(&path).map_err(|e| TendonError::Io {
+                path: path.display().to_string(),
+                message: e.to_string(),
+            })?;
+        }
+    }
+    Ok(())
 }

@@ -96,6 +96,14 @@ impl TaskModel {
         }
     }
 
+    /// Configurations at which one evaluation solves the task (1 for a torque box).
+    pub fn configurations(&self) -> usize {
+        match self {
+            TaskModel::Box { .. } => 1,
+            TaskModel::Ball { configs, .. } => configs.len(),
+        }
+    }
+
     /// The exact worst case of `F*` over the task for one structure.
     pub fn worst_case(&self, dual: &MinMaxDual) -> WorstCase {
         match self {

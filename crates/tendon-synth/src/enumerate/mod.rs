@@ -10,10 +10,11 @@
 //! direction bit sets of [`tendon_core::feasibility::directions`], and reports every class by its
 //! canonical form (Algorithm 3, [`tendon_core::canonical`]).
 //!
-//! The search is split into deterministic work units (the orderly prefixes of a fixed depth),
-//! run in parallel with rayon; results are emitted in work-unit order, so the output set and its
-//! order are the same for any number of threads. A [`Shard`] `I/K` takes the units whose index is
-//! `I` modulo `K`: the K shards are disjoint and their union is the whole job; each record carries
+//! The search is split into deterministic work units (orderly prefixes, split deeper where the
+//! tree is heavy, [`partition`]), run in parallel with rayon; results are emitted in work-unit
+//! order, so the output set and its order are the same for any number of threads. A [`Shard`]
+//! `I/K` takes the units dealt to part `I` by their cost estimate (near-equal parts): the K shards
+//! are disjoint and their union is the whole job; each record carries
 //! its unit index ([`ClassRecord::task`]) so that merged shard outputs can be put back in the
 //! unsharded order ([`merge_records`]). Counts of shards add up ([`merge_counts`]).
 //!
@@ -24,6 +25,7 @@ pub mod burnside;
 mod estimate;
 mod hits;
 pub mod orderly;
+mod partition;
 mod space;
 
 pub use estimate::{Estimate, Mode, check_size, estimate};
@@ -37,8 +39,6 @@ use std::str::FromStr;
 use tendon_core::canonical::{self, Canonicalizer};
 use tendon_core::{NormalizedMatrix, Result, TendonError};
 
-/// Work units per job: prefixes are deepened until at least this many exist (or depth m − 1).
-const MIN_TASKS: usize = 256;
 /// Work units run in parallel per batch when streaming (bounded memory, ordered output).
 const BATCH: usize = 64;
 
@@ -214,19 +214,15 @@ impl Enumeration {
         let space = Space::new(spec.dof)?;
         let m = spec.tendons;
         let feasible_only = !spec.include_infeasible;
-        let all = with_walker!(&space, m, feasible_only, |w| {
-            let mut depth = 0;
-            let mut prefixes = w.prefixes(0);
-            while depth + 1 < m && prefixes.len() < MIN_TASKS {
-                depth += 1;
-                prefixes = w.prefixes(depth);
-            }
-            prefixes
-        });
-        let tasks = all
+        let units = with_walker!(&space, m, feasible_only, |w| w
+            .units(partition::budget(&space, m)));
+        let costs: Vec<f64> = units.iter().map(|(_, c)| *c).collect();
+        let owner = partition::assign(&costs, spec.shard.count);
+        let tasks = units
             .into_iter()
             .enumerate()
-            .filter(|(t, _)| t % spec.shard.count == spec.shard.index)
+            .filter(|(t, _)| owner[*t] == spec.shard.index)
+            .map(|(t, (prefix, _))| (t, prefix))
             .collect();
         Ok(Enumeration { spec, space, tasks })
     }

@@ -174,26 +174,35 @@ impl<'s, const W: usize> Walker<'s, W> {
         }
     }
 
-    /// The orderly prefixes of length `depth` (each extendable to an m-set by the search), in
-    /// order: the work units of a parallel or sharded run.
-    pub fn prefixes(&mut self, depth: usize) -> Vec<Vec<u16>> {
-        let mut out = Vec::new();
-        let m = self.m;
-        // A walker for sets of size `depth` visits exactly the orderly prefixes of that length;
-        // with feasibility pruning the pruning horizon stays that of size m.
+    /// The work units of a parallel or sharded run: orderly prefixes, in lexicographic order,
+    /// whose subtrees together hold every orderly m-set once. A prefix is split into its orderly
+    /// children while its completion count without pruning, `C(N − 1 − last, m − k)` (an upper
+    /// bound of the m-sets below it), exceeds `budget`; each unit comes with that bound as its cost
+    /// estimate.
+    pub fn units(&mut self, budget: f64) -> Vec<(Vec<u16>, f64)> {
         let npoints = self.space.points();
-        let mut stack = vec![(0usize, 0usize)];
-        let mut chosen: Vec<u16> = Vec::with_capacity(depth);
-        while let Some((k, v)) = stack.pop() {
-            chosen.truncate(k);
-            if k == depth {
-                out.push(chosen.clone());
-                continue;
-            }
-            if v + m - k > npoints {
-                continue;
-            }
-            stack.push((k, v + 1));
+        let binomial = Binomials::new(npoints, self.m);
+        let mut out = Vec::new();
+        let root = binomial.get(npoints, self.m);
+        if root <= budget || self.m <= 1 {
+            out.push((Vec::new(), root));
+        } else {
+            self.split(0, 0, budget, &binomial, &mut out);
+        }
+        out
+    }
+
+    fn split(
+        &mut self,
+        k: usize,
+        begin: usize,
+        budget: f64,
+        binomial: &Binomials,
+        out: &mut Vec<(Vec<u16>, f64)>,
+    ) {
+        let npoints = self.space.points();
+        let last = npoints + k + 1 - self.m;
+        for v in begin..last {
             if self.extend(k, v).is_none() {
                 continue;
             }
@@ -207,9 +216,42 @@ impl<'s, const W: usize> Walker<'s, W> {
             {
                 continue;
             }
-            chosen.push(v as u16);
-            stack.push((k + 1, v + 1));
+            let cost = binomial.get(npoints - 1 - v, self.m - k - 1);
+            if cost <= budget || k + 2 >= self.m {
+                out.push((self.chosen[..=k].to_vec(), cost));
+            } else {
+                self.split(k + 1, v + 1, budget, binomial, out);
+            }
         }
-        out
+    }
+}
+
+/// Binomial coefficients `C(i, j)` for `i ≤ N`, `j ≤ m` as `f64` (they overflow integers for
+/// n = 5).
+struct Binomials {
+    cols: usize,
+    table: Vec<f64>,
+}
+
+impl Binomials {
+    fn new(n: usize, m: usize) -> Self {
+        let cols = m + 1;
+        let mut table = vec![0.0; (n + 1) * cols];
+        for i in 0..=n {
+            table[i * cols] = 1.0;
+            for j in 1..=m.min(i) {
+                table[i * cols + j] = table[(i - 1) * cols + j - 1]
+                    + if j < i {
+                        table[(i - 1) * cols + j]
+                    } else {
+                        0.0
+                    };
+            }
+        }
+        Binomials { cols, table }
+    }
+
+    fn get(&self, i: usize, j: usize) -> f64 {
+        self.table[i * self.cols + j]
     }
 }

@@ -1,0 +1,68 @@
+//! TOML syntax and type errors as one line naming the source, line, column and dotted key.
+
+use tendon_core::TendonError;
+
+/// A TOML error as one line: `source:line: column c, key `k`: message`. An error about the whole
+/// document (a missing top-level table) names no line and says so.
+pub(super) fn toml_error(text: &str, source_name: &str, e: &toml::de::Error) -> TendonError {
+    let message = one_line(e.message());
+    let parse = |line, message| TendonError::Parse {
+        source_name: source_name.into(),
+        line,
+        message,
+    };
+    let whole = |s: &std::ops::Range<usize>| s.start == 0 && s.end >= text.trim_end().len();
+    let Some(span) = e.span().filter(|s| !whole(s)) else {
+        return parse(0, format!("top level: {message}"));
+    };
+    let start = span.start.min(text.len());
+    let line_start = text[..start].rfind('\n').map_or(0, |k| k + 1);
+    let line = text[..start].matches('\n').count() + 1;
+    let column = text[line_start..start].chars().count() + 1;
+    let place = match key_at(text, start) {
+        Some(k) => format!("column {column}, key `{k}`"),
+        None => format!("column {column}"),
+    };
+    parse(line, format!("{place}: {message}"))
+}
+
+/// The message's lines joined by "; " (trimmed, empty lines dropped).
+fn one_line(message: &str) -> String {
+    message
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// The dotted key of the line holding byte `pos`: the enclosing `[table]` plus the key before `=`.
+fn key_at(text: &str, pos: usize) -> Option<String> {
+    let line_start = text[..pos].rfind('\n').map_or(0, |k| k + 1);
+    let line = text[line_start..].lines().next().unwrap_or("");
+    let table = text[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    let own = line.trim();
+    if own.starts_with('[') {
+        return Some(
+            own.trim_matches(|c| c == '[' || c == ']')
+                .trim()
+                .to_string(),
+        );
+    }
+    let key = own
+        .split('=')
+        .next()
+        .map(str::trim)
+        .filter(|k| !k.is_empty() && own.contains('='));
+    match (table, key) {
+        (Some(t), Some(k)) => Some(format!("{t}.{k}")),
+        (None, Some(k)) => Some(k.to_string()),
+        (Some(t), None) => Some(t),
+        (None, None) => None,
+    }
+}
