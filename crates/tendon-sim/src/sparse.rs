@@ -515,8 +515,9 @@ fn factor_envelope<M: MulAdd>(n: usize, first: &[usize], a: &mut [f64]) -> bool 
 }
 
 /// Both substitutions of [`Envelope::solve`], for one right-hand side: the gather form with
-/// [`tendon_core::kernels::dot`]'s four partial sums (half the cost of the one-lane
-/// [`forward`]/[`backward`] of [`Envelope::solve_many`]).
+/// [`tendon_core::kernels::dot`]'s four partial sums (cheaper than the one-lane
+/// [`forward`]/[`backward`] of [`Envelope::solve_many`]; instruction counts in
+/// `benches/README.md`).
 #[inline(always)]
 fn solve_one<M: MulAdd>(n: usize, first: &[usize], a: &[f64], x: &mut [f64]) {
     for i in 0..n {

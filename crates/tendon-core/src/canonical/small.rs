@@ -21,8 +21,7 @@
 //! * the first two joints are compared without sorting, by counting (`counted_row`): their
 //!   prefixes take at most 3 values, and the tendons of one value are found with a few word
 //!   operations (joint 1 simply gets its majority sign made positive). From joint 3 on sorting is
-//!   cheaper (measured: counting over the 9 prefix values of joint 3 too lost 28 % at n = 3, m = 4 and
-//!   gained nothing at n = 4, m = 8);
+//!   cheaper than counting over the 9 prefix values (bench `canonical`, `benches/README.md`);
 //! * a joint column of zeros is never flipped (both signs give the same matrix);
 //! * the sorted lanes of the winner at the last joint carry the tendon permutation.
 //!

@@ -38,10 +38,10 @@
 //! n = 5 has 274402 directions (4288 words, 8.3 MB), and building it takes seconds in a debug
 //! build (well under a second optimized).
 //!
-//! Measured with `cargo bench -p tendon-benches --bench feasibility` (1000 random matrices,
-//! n ≤ 4, n + 1 ≤ m ≤ 2n, on 2 cores shared with other builds): 18.1 M checks/s from precomputed
-//! row indices ([`DirectionTable::is_feasible_indices`]), 5.6 M/s from a [`NormalizedMatrix`]
-//! ([`is_feasible_exact`]), against 3.7 k/s for Algorithm 2's 2n clarabel LPs: about 4900×.
+//! Speed: `cargo bench -p tendon-benches --bench feasibility` measures the check from precomputed
+//! row indices ([`DirectionTable::is_feasible_indices`]) and from a [`NormalizedMatrix`]
+//! ([`is_feasible_exact`]) against Algorithm 2's 2n clarabel LPs; the figures are in
+//! `benches/README.md`.
 
 use super::exact;
 use crate::error::{Result, TendonError};
