@@ -119,13 +119,12 @@ fn structure(a: &NormalizedMatrix) -> StructureMatrix {
     StructureMatrix::from(a)
 }
 
-/// LP paths (Algorithm 2: 2n LPs, and Lemma 3: one LP) vs the exact table path on 100000 random
-/// normalized matrices, n ≤ 5, m from n to 2n + 1 (both verdicts common). Matrix k comes from its
-/// own seeded generator, so the set is fixed while rayon spreads the LPs over the cores.
-#[test]
-fn lp_paths_agree_with_exact() {
-    let both = (0..100_000u64)
-        .into_par_iter()
+/// LP paths (Algorithm 2: 2n LPs, and Lemma 3: one LP) vs the exact table path on the random
+/// normalized matrices `ks`, n ≤ 5, m from n to 2n + 1 (both verdicts common). Matrix k comes from
+/// its own seeded generator, so each set is fixed while rayon spreads the LPs over the cores.
+/// Returns the counts of infeasible and feasible verdicts.
+fn lp_paths_agree_on(ks: impl IntoParallelIterator<Item = u64>) -> [usize; 2] {
+    ks.into_par_iter()
         .map(|k| {
             let mut rng = StdRng::seed_from_u64(k);
             let n = rng.random_range(1..=5);
@@ -146,7 +145,27 @@ fn lp_paths_agree_with_exact() {
             );
             [usize::from(!exact), usize::from(exact)]
         })
-        .reduce(|| [0, 0], |x, y| [x[0] + y[0], x[1] + y[1]]);
+        .reduce(|| [0, 0], |x, y| [x[0] + y[0], x[1] + y[1]])
+}
+
+/// Matrices of the full run that once failed (50868: clarabel alone stopped at its iteration cap,
+/// see `feasibility::lp`); the fast default checks them too.
+const LP_REGRESSIONS: [u64; 1] = [50868];
+
+/// The fast default of the LP cross-check: the first 5000 matrices of the full run and its
+/// regressions (the full run, [`lp_paths_agree_with_exact_full`], belongs to the release checklist).
+#[test]
+fn lp_paths_agree_with_exact() {
+    let both = lp_paths_agree_on((0..5_000u64).chain(LP_REGRESSIONS).collect::<Vec<_>>());
+    assert!(both[0] > 500 && both[1] > 500, "{both:?}");
+}
+
+/// The full LP cross-check on 100000 matrices (minutes in the debug build; `cargo test -p
+/// tendon-tests lp_paths -- --ignored`, part of the release checklist in CONTRIBUTING.md).
+#[test]
+#[ignore = "full run of the release checklist; the fast default is lp_paths_agree_with_exact"]
+fn lp_paths_agree_with_exact_full() {
+    let both = lp_paths_agree_on(0..100_000u64);
     assert!(both[0] > 10_000 && both[1] > 10_000, "{both:?}");
 }
 
