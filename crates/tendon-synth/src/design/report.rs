@@ -157,7 +157,7 @@ pub fn write(report: &mut SynthReport, dir: &Path, top: usize) -> Result<Vec<Pat
     Ok(written)
 }
 
-/// Removes the files `design-*.svg` in `dir` that are not among `written` (an earlier report's).
+/// Removes the files `design-*.svg` and `design-*.xml` in `dir` that are not among `written` (an earlier report's).
 fn remove_stale_schematics(dir: &Path, written: &[PathBuf]) -> Result<()> {
     let io = |e: std::io::Error| TendonError::Io {
         path: dir.display().to_string(),
@@ -166,7 +166,10 @@ fn remove_stale_schematics(dir: &Path, written: &[PathBuf]) -> Result<()> {
     for entry in std::fs::read_dir(dir).map_err(io)? {
         let path = entry.map_err(io)?.path();
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
-        if name.starts_with("design-") && (name.ends_with(".svg") || name.ends_with(".xml")) && !written.contains(&path) {
+        if name.starts_with("design-")
+            && (name.ends_with(".svg") || name.ends_with(".xml"))
+            && !written.contains(&path)
+        {
             std::fs::remove_file(&path).map_err(|e| TendonError::Io {
                 path: path.display().to_string(),
                 message: e.to_string(),
