@@ -246,11 +246,11 @@ impl MjcfDesign {
                 );
             }
         }
-        for i in 0..self.n() {
+        for (i, &ratio) in ratios.iter().enumerate() {
             if kind == TendonKind::Spatial {
-                self.parent_sites(&mut x, i, ratios[i]);
+                self.parent_sites(&mut x, i, ratio);
             }
-            self.link(&mut x, i, kind, ratios[i]);
+            self.link(&mut x, i, kind, ratio);
         }
         for _ in 0..=self.n() {
             x.close("body");
