@@ -1,5 +1,5 @@
 use super::*;
-use crate::tension::layout::{ContactSpec, TendonSpec};
+use crate::tension::layout::{ConstraintKind, ContactSpec, TendonSpec};
 use crate::tension::synthetic::{Shape, instance};
 
 fn small_shape() -> Shape {
