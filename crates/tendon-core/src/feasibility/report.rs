@@ -150,6 +150,16 @@ pub fn check_with_progress(
 
 type Parts = (bool, usize, Option<Vec<f64>>, Vec<usize>, Method);
 
+/// [`Parts`] with the margin LP of the LP path.
+type LpParts = (
+    bool,
+    usize,
+    Option<Vec<f64>>,
+    Vec<usize>,
+    Method,
+    Option<lp::Margin>,
+);
+
 /// The exact certificate (integer `c`, `A c ≥ 0`) and the method used.
 fn exact_certificate(a: &NormalizedMatrix) -> Result<(Option<Vec<i64>>, Method)> {
     if a.n() <= MAX_TABLE_JOINTS {
@@ -203,17 +213,7 @@ fn without_row(a: &NormalizedMatrix, j: usize) -> Result<NormalizedMatrix> {
 /// The LP parts of the report for an equilibrated `a`, with the margin LP when rank `a` = n.
 /// The certificate is polished ([`polish`]). The passive tendons come from the margin LP's
 /// strictly positive null vector ([`passive::passive_from_null_vector`]).
-fn lp_report(
-    a: &StructureMatrix,
-    progress: &mut dyn FnMut(usize, usize),
-) -> Result<(
-    bool,
-    usize,
-    Option<Vec<f64>>,
-    Vec<usize>,
-    Method,
-    Option<lp::Margin>,
-)> {
+fn lp_report(a: &StructureMatrix, progress: &mut dyn FnMut(usize, usize)) -> Result<LpParts> {
     let rank = lp::rank_as_given(a);
     let margin = if rank == a.n() {
         Some(lp::margin(a)?)
