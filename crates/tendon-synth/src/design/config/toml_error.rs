@@ -12,7 +12,12 @@ pub(super) fn toml_error(text: &str, source_name: &str, e: &toml::de::Error) -> 
         message,
     };
     let whole = |s: &std::ops::Range<usize>| s.start == 0 && s.end >= text.trim_end().len();
-    let Some(span) = e.span().filter(|s| !whole(s)) else {
+    // The tables every configuration needs: missing, they are the document's fault, not a line's
+    // (toml points such errors at the first table).
+    let top_level = ["mechanism", "task"]
+        .iter()
+        .any(|t| message == format!("missing field `{t}`"));
+    let Some(span) = e.span().filter(|s| !whole(s) && !top_level) else {
         return parse(0, format!("top level: {message}"));
     };
     let start = span.start.min(text.len());
