@@ -41,7 +41,7 @@ def test_dict_config_returns_ranked_designs_with_numpy_matrices():
         np.testing.assert_allclose(a, d["structure"] * r)
         assert set(np.round(r[r > 0] * 1000).astype(int)) <= {4, 5, 6, 8, 10}
         assert d["peak_force"] == pytest.approx(d["tendon_peak_forces"].max(), rel=2e-2)
-        assert (d["ud1"] is None) == (d["tendons"] != 4)
+        assert d["ud1"] is not None and d["ud1"] > 0  # every m (issue 14: eq 26 and its extension)
     scores = [d["score"] for d in designs]
     assert scores == sorted(scores)
     assert len(tendon.synthesize(config(), top=1)) == 1
