@@ -79,7 +79,10 @@ fn spherical_designs_and_their_inversion() {
     );
     assert_eq!(g["drawn"], 300, "{g}");
     let kept = g["samples"].as_u64().unwrap();
-    assert!((1..=300).contains(&kept), "samples inside the workspace: {g}");
+    assert!(
+        (1..=300).contains(&kept),
+        "samples inside the workspace: {g}"
+    );
     for key in ["ud_g", "uf_g"] {
         let x = g[key].as_f64().unwrap();
         assert!(x.is_finite() && x > 0.0, "{key}: {g}");

@@ -181,7 +181,8 @@ fn shards_partition_the_job() {
             ],
             None,
         );
-        assert_eq!(v["shard"], shard.as_str());
+        assert_eq!(v["shard"]["index"], i, "{v}");
+        assert_eq!(v["shard"]["count"], 3, "{v}");
         for (k, key) in ["subsets", "classes", "feasible_subsets", "feasible_classes"]
             .iter()
             .enumerate()

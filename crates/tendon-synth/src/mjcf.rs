@@ -656,7 +656,7 @@ mod tests {
         let (cfg, a) = design();
         let d = MjcfDesign::from_parts(&cfg, "2x3-1", &a, &[], &[]).unwrap();
         let xml = d.to_xml(TendonKind::Spatial).unwrap();
-        assert_eq!(xml.matches("class=\"pulley\"").count(), 5);
+        assert_eq!(xml.matches("_pulley\" class=\"pulley\"").count(), 5);
         assert!(xml.contains(
             "name=\"t1_q1_pulley\" class=\"pulley\" pos=\"0 0 -0.0025\" size=\"0.008 0.001\""
         ));
@@ -701,7 +701,7 @@ mod tests {
             .to_string();
         assert_eq!(
             e,
-            "r.json:0: design \"2x3-7\" is not in the report (its designs: 2x3-1)"
+            "r.json: design \"2x3-7\" is not in the report (its designs: 2x3-1)"
         );
     }
 }

@@ -5,7 +5,7 @@
 //! The sections are in [`sections`], their semantic checks in `validate`, and the location of
 //! TOML errors in `toml_error`. Errors name the key: TOML syntax and type errors become
 //! [`TendonError::Parse`] with the line and the dotted key (`task.force`), semantic errors
-//! [`TendonError::InvalidArgument`] starting with it.
+//! [`TendonError::InvalidArgument`] starting with the source name, then the key.
 
 pub mod sections;
 mod toml_error;
@@ -58,7 +58,12 @@ impl DesignConfig {
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<Self> {
         let cfg: DesignConfig =
             toml::from_str(text).map_err(|e| toml_error::toml_error(text, source_name, &e))?;
-        cfg.validate()?;
+        cfg.validate().map_err(|e| match e {
+            TendonError::InvalidArgument(m) => {
+                TendonError::InvalidArgument(format!("{source_name}: {m}"))
+            }
+            e => e,
+        })?;
         Ok(cfg)
     }
 
@@ -152,7 +157,7 @@ mod tests {
             "{e}"
         );
         let e = err(&MINIMAL.replace("force = 5.0", "force = -1.0"));
-        assert!(e.starts_with("invalid argument: task.force:"), "{e}");
+        assert!(e.starts_with("invalid argument: d.toml: task.force:"), "{e}");
         let e = err(&MINIMAL.replace("[0.04, 0.03]", "[0.04]"));
         assert!(e.contains("mechanism.link_lengths"), "{e}");
         let e = err(&format!("{MINIMAL}[filters]\nsymmetry_ratio = 0.5\n"));
