@@ -157,7 +157,10 @@ mod tests {
             "{e}"
         );
         let e = err(&MINIMAL.replace("force = 5.0", "force = -1.0"));
-        assert!(e.starts_with("invalid argument: d.toml: task.force:"), "{e}");
+        assert!(
+            e.starts_with("invalid argument: d.toml: task.force:"),
+            "{e}"
+        );
         let e = err(&MINIMAL.replace("[0.04, 0.03]", "[0.04]"));
         assert!(e.contains("mechanism.link_lengths"), "{e}");
         let e = err(&format!("{MINIMAL}[filters]\nsymmetry_ratio = 0.5\n"));
