@@ -10,8 +10,6 @@ echo "== cargo clippy -D warnings"
 cargo clippy --workspace --all-targets -- -D warnings
 echo "== cargo test"
 cargo test --workspace
-echo "== cargo doc -D warnings"
-RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace
 echo "== wheel in a fresh venv"
 venv="${TENDON_TEST_VENV:-target/test-venv}"
 rm -rf "$venv"

@@ -1,7 +1,7 @@
 //! `tendon canon FILE`: the canonical form of a normalized structure matrix (Ludvig Algorithm 3).
 //!
 //! JSON keys (`--json`): `canonical` (the canonical matrix, rows = tendons), `codes` (base-3 row
-//! codes of `C = Aᵀ`, one per joint), `permutation` (canonical row p = input row permutation[p],
+//! codes of `C = Aᵀ`, one per joint), `permutation` (canonical row p = input row `permutation[p]`,
 //! 0-based) and `flips` (+1/-1 per joint, the sign applied to the input column).
 
 use crate::Global;

@@ -59,7 +59,7 @@ pub fn estimate(spec: &EnumerationSpec, mode: Mode) -> Result<Estimate> {
 }
 
 /// Refuses `spec` with [`TendonError::TooLarge`] (its estimated size, time and a shard count that
-/// brings a part under ten minutes) when it would take longer than [`LIMIT_SECONDS`] or its counts
+/// brings a part under ten minutes) when it would take longer than `LIMIT_SECONDS` or its counts
 /// overflow 64 bits, unless `force`. Returns the estimate otherwise.
 pub fn check_size(spec: &EnumerationSpec, mode: Mode, force: bool) -> Result<Estimate> {
     let e = estimate(spec, mode)?;

@@ -11,7 +11,7 @@
 //! canonical form (Algorithm 3, [`tendon_core::canonical`]).
 //!
 //! The search is split into deterministic work units (orderly prefixes, split deeper where the
-//! tree is heavy, [`partition`]), run in parallel with rayon; results are emitted in work-unit
+//! tree is heavy, `partition`), run in parallel with rayon; results are emitted in work-unit
 //! order, so the output set and its order are the same for any number of threads. A [`Shard`]
 //! `I/K` takes the units dealt to part `I` by their cost estimate (near-equal parts): the K shards
 //! are disjoint and their union is the whole job; each record carries

@@ -12,7 +12,7 @@
 //! the stabilizer, so the orbit holds `2ⁿ / |Stab|` subsets.
 //!
 //! Feasibility is accumulated along the search as the union of the direction bit sets of the
-//! chosen tendons ([`super::hits`]); when only feasible classes are wanted, a prefix is abandoned
+//! chosen tendons (`hits`); when only feasible classes are wanted, a prefix is abandoned
 //! as soon as even all remaining candidates together cannot cover the missing directions.
 
 use super::bits::{self, Bits};
