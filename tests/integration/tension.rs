@@ -165,11 +165,12 @@ fn soft_pad_with_stiff_torsion_is_converged() {
 }
 
 /// Feasible problems whose exact margin (clarabel's max-margin SOCP) is at least the smoothing's
-/// offset plus the barrier's margin κ come back converged: on 100 random instances with smoothing
-/// 0.1 (the default), 1 and 4 (offsets (α + β)·ε from 0.015 to 0.6 N, well beyond κ = 0.05 N for
-/// the larger ones); max σ is always the exact constraints' maximum, and never better than
-/// clarabel's margin. Below offset + κ the minimizer of (30) may lie outside (the exterior
-/// branch of (28) starts at −κ); the count of such instances reported infeasible is printed.
+/// offset come back converged (issue 14 item 2): on 100 random instances with smoothing 0.1 (the
+/// default), 1 and 4 (offsets (α + β)·ε from 0.015 to 0.6 N); max σ is always the exact
+/// constraints' maximum, and never better than clarabel's margin. Without the refinement rounds
+/// (`refinements: 0`, the paper's single minimization) some instances with a margin between the
+/// offset and offset + κ come back infeasible (the exterior branch of (28) starts at −κ): the
+/// test counts them, so it shows what the rounds change.
 #[test]
 fn margin_beyond_the_smoothing_offset_is_converged() {
     let shape = Shape {
@@ -180,7 +181,7 @@ fn margin_beyond_the_smoothing_offset_is_converged() {
         free: 4,
         disturbance: 0.6,
     };
-    let (mut wide, mut thin_infeasible) = ([0usize; 3], [0usize; 3]);
+    let (mut beyond, mut single_infeasible, mut refined) = ([0usize; 3], [0usize; 3], [0usize; 3]);
     for seed in 0..100 {
         let (layout, p, basis) = instance(&shape, seed);
         let margin = max_margin(&layout, &p, basis.as_view()).unwrap().margin;
@@ -204,33 +205,50 @@ fn margin_beyond_the_smoothing_offset_is_converged() {
                 })
                 .fold(eps, f64::max);
             let mut opt = TensionOptimizer::new(&layout, settings).unwrap();
-            let sol = opt.solve(&p, basis.as_view(), false).unwrap();
+            let sol = opt.solve(&p, basis.as_view(), false).unwrap().clone();
             assert_eq!(
                 sol.max_sigma,
                 exact_max_sigma(&layout, &sol.fbar),
                 "seed {seed}"
             );
             assert!(-sol.max_sigma <= margin + 1e-6, "seed {seed}");
-            if margin >= offset && margin < offset + layout.kappa {
-                thin_infeasible[k] += usize::from(sol.status != Status::Converged);
-            }
-            if margin >= offset + layout.kappa {
+            let single = TensionOptimizer::new(
+                &layout,
+                Settings {
+                    refinements: 0,
+                    ..settings
+                },
+            )
+            .unwrap()
+            .solve(&p, basis.as_view(), false)
+            .unwrap()
+            .clone();
+            assert_eq!(single.refinements, 0);
+            if margin >= offset {
                 assert_eq!(
                     sol.status,
                     Status::Converged,
                     "smoothing {smoothing}, seed {seed}: margin {margin}, offset {offset}, max σ {}",
                     sol.max_sigma
                 );
-                wide[k] += 1;
+                beyond[k] += 1;
+                single_infeasible[k] += usize::from(single.status != Status::Converged);
+                refined[k] += usize::from(sol.refinements > 0);
+            }
+            if single.status == Status::Converged {
+                // The rounds only run when the first minimizer violates a constraint.
+                assert_eq!(sol.refinements, 0, "seed {seed}");
+                assert_eq!(sol.fbar, single.fbar, "seed {seed}");
             }
         }
     }
     println!(
-        "beyond offset + κ (all converged): {wide:?}; offset ≤ margin < offset + κ and not converged: {thin_infeasible:?}"
+        "margin ≥ offset (all converged): {beyond:?}; of those, infeasible without refinement: \
+         {single_infeasible:?}; converged after refinement rounds: {refined:?}"
     );
     assert!(
-        wide[0] >= 40 && wide[1] >= 30 && wide[2] >= 8,
-        "instances beyond offset + κ: {wide:?}"
+        beyond[0] >= 40 && beyond[1] >= 30 && beyond[2] >= 8,
+        "instances with margin ≥ offset: {beyond:?}"
     );
 }
 

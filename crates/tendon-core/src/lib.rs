@@ -13,6 +13,7 @@ pub mod canonical;
 pub mod conic;
 pub mod dexterity;
 pub mod error;
+pub mod exact_len;
 pub mod feasibility;
 pub mod inverse;
 pub mod io;
@@ -21,6 +22,7 @@ pub mod linalg;
 pub mod matrix;
 pub mod model;
 pub mod number;
+pub mod source_error;
 pub mod tension;
 
 pub use error::{Result, TendonError};

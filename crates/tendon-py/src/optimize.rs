@@ -42,6 +42,7 @@ fn solution_dict<'py>(py: Python<'py>, sol: &TensionSolution) -> PyResult<Bound<
     d.set_item("solution", to_array1(py, &sol.fbar))?;
     d.set_item("cost", sol.cost)?;
     d.set_item("iterations", sol.iterations)?;
+    d.set_item("refinements", sol.refinements)?;
     d.set_item("max_sigma", sol.max_sigma)?;
     d.set_item("tensions", to_array1(py, &sol.tensions))?;
     d.set_item("tau", to_array1(py, &sol.tau))?;
@@ -73,6 +74,10 @@ fn solution_dict<'py>(py: Python<'py>, sol: &TensionSolution) -> PyResult<Bound<
 /// exact one by at most ε (the friction cone by α·ε + β·ε), so lower it for a large torsion
 /// coefficient β. It only steers the steps: ``status``, ``max_sigma`` and ``violations`` are taken
 /// on the exact constraints of Tables I/II at the returned point.
+///
+/// ``refinements`` (default 6): when the minimizer violates an exact constraint, up to that many
+/// rounds divide κ and ε by 4 and minimize again from the point reached (0: the paper's single
+/// minimization, a fixed cost per step); the result's ``refinements`` says how many ran.
 #[pyclass(name = "TensionOptimizer", module = "tendon")]
 pub struct PyTensionOptimizer {
     inner: Core,

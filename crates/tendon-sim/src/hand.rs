@@ -35,6 +35,7 @@ use super::surface::{PlacedSurface, Surface};
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 use tendon_core::error::{Result, TendonError};
+use tendon_core::source_error::toml_error;
 
 /// The bundled default hand (human-finger sized; see the comments in the file).
 pub const DEFAULT_HAND: &str = include_str!("hand.toml");
@@ -44,6 +45,7 @@ pub const DEFAULT_HAND: &str = include_str!("hand.toml");
 #[serde(deny_unknown_fields)]
 pub struct HandSpec {
     /// Gravity in the palm frame (m/s²).
+    #[serde(deserialize_with = "tendon_core::exact_len::array")]
     pub gravity: [f64; 3],
     /// The manipulated sphere.
     pub object: ObjectSpec,
@@ -78,10 +80,12 @@ pub struct FingerSpec {
     /// Number of fingers (1 to 6), evenly spaced about the palm z axis.
     pub count: usize,
     /// Phalanx lengths, proximal to distal (m).
+    #[serde(deserialize_with = "tendon_core::exact_len::array")]
     pub lengths: [f64; 3],
     /// Phalanx radius (m): solid-cylinder inertia and drawing.
     pub radius: f64,
     /// Phalanx masses (kg).
+    #[serde(deserialize_with = "tendon_core::exact_len::array")]
     pub masses: [f64; 3],
     /// Waist radius a of the saddle hyperboloids (m).
     pub saddle_a: f64,
@@ -94,6 +98,7 @@ pub struct FingerSpec {
     /// Radius of the spherical fingerpad (m).
     pub pad_radius: f64,
     /// Initial flexion of joints 1, 2, 3 (degrees).
+    #[serde(deserialize_with = "tendon_core::exact_len::array")]
     pub flexion: [f64; 3],
     /// Latitude of the pad contacts on the object (degrees, negative below the equator).
     pub contact_latitude: f64,
@@ -316,11 +321,8 @@ fn placed(surface: Surface, x: Vector3<f64>, z: Vector3<f64>, o: Vector3<f64>) -
 impl HandSpec {
     /// Parses a hand description; `source` names the file in messages.
     pub fn from_toml(text: &str, source: &str) -> Result<Self> {
-        let spec: HandSpec = toml::from_str(text).map_err(|e| TendonError::Parse {
-            source_name: source.to_string(),
-            line: 0,
-            message: e.to_string().replace('\n', " "),
-        })?;
+        let spec: HandSpec = toml::from_str(text)
+            .map_err(|e| toml_error(text, source, e.span(), e.message(), &[]))?;
         spec.validate().map_err(|m| bad(format!("{source}: {m}")))?;
         Ok(spec)
     }
@@ -717,6 +719,37 @@ impl Hand {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Errors in a hand file name its line, column and key on one line (issue 14), and a list of
+    /// the wrong length is an error, not cut to size.
+    #[test]
+    fn hand_errors_name_the_line_and_key() {
+        let line = |key: &str| {
+            1 + DEFAULT_HAND
+                .lines()
+                .position(|l| l.starts_with(key))
+                .unwrap()
+        };
+        let gravity = DEFAULT_HAND
+            .lines()
+            .find(|l| l.starts_with("gravity"))
+            .unwrap();
+        let text = DEFAULT_HAND.replace(gravity, "gravity = [0.0, 0.0, -9.81, 4.0]");
+        let e = HandSpec::from_toml(&text, "h.toml")
+            .unwrap_err()
+            .to_string();
+        let want = format!("h.toml:{}: column 11, key `gravity`", line("gravity"));
+        assert!(
+            e.starts_with(&want) && e.contains("4 numbers, expected 3"),
+            "{e}"
+        );
+        let text = DEFAULT_HAND.replacen("count = ", "count = \"three\" #", 1);
+        let e = HandSpec::from_toml(&text, "h.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("key `finger.count`") && !e.contains('\n'), "{e}");
+        assert!(!e.contains(":0:"), "{e}");
+    }
 
     #[test]
     fn both_layouts_close_their_chains() {

@@ -37,7 +37,7 @@ PROBLEM FILES
     {\"max_force\", \"min_normal\", \"friction_cone\", \"max_tension\", \"min_tension\"},
     optional \"gamma\" (Γ rows over the tendons), optional \"settings\"
     {\"max_iterations\", \"tolerance\", \"smoothing\", \"armijo\", \"regularization\",
-    \"warm_start_mode\", \"max_step\"}}. Indices are 0-based positions in f̄ = [f; t];
+    \"warm_start_mode\", \"max_step\", \"refinements\"}}. Indices are 0-based positions in f̄ = [f; t];
     iz is the normal force, im the torsional moment.
 SETTINGS
   max_iterations (100): Newton steps per solve. tolerance (1e-12): stop when λ²/2 ≤ tolerance·V.
@@ -46,6 +46,10 @@ SETTINGS
     at most ε (the friction cone by α·ε + β·ε), so the barrier stays that much farther from the
     cone's edge; lower it for large torsion coefficients β. It only steers the steps: status,
     max_sigma and violations are taken on the exact constraints of Tables I/II.
+  refinements (6): when the minimizer violates an exact constraint, up to that many rounds
+    divide κ and ε by 4 and minimize again from the point reached, so a problem whose exact
+    margin exceeds the smoothing's offset comes back converged; 0 keeps the single
+    minimization. The output's \"refinements\" says how many ran.
   armijo (1e-4), regularization (1e-13, relative Levenberg shift), warm_start_mode
     (parameters | forces), max_step (16, longest line-search step).
   Model form: {\"model\": {\"bodies\": [{\"name\", \"pose\": {\"origin\", \"rotation\" (rotation

@@ -147,6 +147,8 @@ pub struct ProblemReport {
     pub cost: f64,
     /// Newton steps.
     pub iterations: usize,
+    /// Refinement rounds run (`settings.refinements`; 0 when the first minimizer held).
+    pub refinements: usize,
     /// Largest σ/ν (negative when every constraint holds).
     pub max_sigma: f64,
     /// Tendon tensions t (layout order).
@@ -329,6 +331,7 @@ impl Problem {
             solution: sol.fbar.clone(),
             cost: sol.cost,
             iterations: sol.iterations,
+            refinements: sol.refinements,
             max_sigma: sol.max_sigma,
             tensions: sol.tensions.clone(),
             tau: sol.tau.clone(),

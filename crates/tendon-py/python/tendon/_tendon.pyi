@@ -209,7 +209,11 @@ class TensionOptimizer:
     ``settings["smoothing"]`` (default 0.1): the Newton steps minimize a cost in which ‖f‖ and
     |m| are smoothed to √(‖f‖² + ε²), √(m² + ε²), ε = smoothing·κ; a smoothed constraint exceeds
     the exact one by at most ε (the friction cone by α·ε + β·ε). It only steers the steps:
-    ``status``, ``max_sigma`` and ``violations`` are taken on the exact constraints."""
+    ``status``, ``max_sigma`` and ``violations`` are taken on the exact constraints.
+
+    ``settings["refinements"]`` (default 6): when the minimizer violates an exact constraint, up
+    to that many rounds divide κ and ε by 4 and minimize again from the point reached (0: the
+    paper's single minimization); the result's ``refinements`` says how many ran."""
 
     def __init__(
         self,

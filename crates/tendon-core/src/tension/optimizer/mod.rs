@@ -174,6 +174,7 @@ impl TensionOptimizer {
                 iterations: 0,
                 hessians: 0,
                 cost: f64::NAN,
+                refinements: 0,
                 max_sigma: f64::NAN,
                 y: vec![0.0; e],
                 fbar: vec![0.0; n],
@@ -358,7 +359,38 @@ impl TensionOptimizer {
         let reuse = warm && self.factor_valid;
         self.given_y = false;
         self.run_newton(reuse);
+        self.solution.refinements = 0;
+        if self.solution.status == Status::Infeasible && self.settings.refinements > 0 {
+            self.refine();
+        }
         self.has_previous = true;
+    }
+
+    /// The refinement rounds of [`Settings::refinements`]: κ and ε divided by 4 per round,
+    /// Newton's method restarted from the point reached, until no exact constraint is violated.
+    /// The cost is then reported with the layout's κ and ε again. No heap allocation.
+    fn refine(&mut self) {
+        let (barrier, eps) = (self.barrier, self.eps);
+        let (mut iterations, mut hessians) = (self.solution.iterations, self.solution.hessians);
+        let mut kappa = self.layout.kappa;
+        for round in 1..=self.settings.refinements {
+            kappa *= 0.25;
+            self.barrier = Barrier::new(kappa);
+            self.eps = self.settings.smoothing * kappa;
+            self.run_newton(false);
+            iterations += self.solution.iterations;
+            hessians += self.solution.hessians;
+            self.solution.refinements = round;
+            if self.solution.status != Status::Infeasible {
+                break;
+            }
+        }
+        (self.barrier, self.eps) = (barrier, eps);
+        // The factor in `chol` belongs to the last round's barrier: not a model for a warm start.
+        self.factor_valid = false;
+        self.solution.cost = self.assemble(false);
+        self.solution.iterations = iterations;
+        self.solution.hessians = hessians;
     }
 }
 

@@ -39,6 +39,15 @@ pub struct Settings {
     pub warm_start_mode: WarmStartMode,
     /// Longest step (multiple of the Newton step) the line search extrapolates to.
     pub max_step: f64,
+    /// Refinement rounds when the minimizer of (30) violates an exact constraint: each round
+    /// divides κ (and with it ε = smoothing·κ) by 4 and runs Newton's method again from the
+    /// point reached, until the point satisfies every exact constraint or the rounds run out
+    /// (each round has its own `max_iterations`). With N constraints, a problem whose exact
+    /// margin M exceeds ε_R·(α + β) + κ_R·√(N/6) for the last round's κ_R = κ/4^R, ε_R =
+    /// smoothing·κ_R comes back converged: the cost of (30) at a point with margin M is at most
+    /// N/(2 (M − offset)²), below V(0) = 3/κ_R² of any point with a violated constraint. Default 6
+    /// (κ/4096); 0 keeps the paper's single minimization (a fixed cost per control step).
+    pub refinements: usize,
 }
 
 impl Default for Settings {
@@ -51,6 +60,7 @@ impl Default for Settings {
             regularization: 1e-13,
             warm_start_mode: WarmStartMode::Parameters,
             max_step: 16.0,
+            refinements: 6,
         }
     }
 }

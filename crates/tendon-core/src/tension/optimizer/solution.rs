@@ -14,13 +14,15 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
-    /// The minimizer y* of (31) was found and satisfies every exact constraint (25)-(26).
+    /// The minimizer y* of (31) was found and satisfies every exact constraint (25)-(26) (the
+    /// minimizer for the layout's κ, or for a smaller κ of [`super::Settings::refinements`]).
     Converged,
     /// The iteration cap was reached first; `violations` lists the constraints violated at the
     /// returned y (possibly none).
     IterationCap,
-    /// The minimizer was found but violates exact constraints (listed in `violations`): no y
-    /// satisfies them all, or only with a margin too thin for the barrier to reach.
+    /// The minimizer was found but violates exact constraints (listed in `violations`), also after
+    /// the refinement rounds: no y satisfies them all, or only with a margin too thin for the
+    /// last round's barrier to reach.
     Infeasible,
 }
 
@@ -53,14 +55,17 @@ pub struct Violation {
 pub struct TensionSolution {
     /// Status.
     pub status: Status,
-    /// Newton steps taken.
+    /// Newton steps taken (over every refinement round).
     pub iterations: usize,
     /// Hessian evaluations and factorizations of the Newton iteration (≤ iterations + 1; a warm
     /// start may reuse the previous solve's factor and evaluate none). The one factorization of
     /// the cold start's least-squares fit is not counted.
     pub hessians: usize,
-    /// Cost V(y) of (30) at the returned y.
+    /// Cost V(y) of (30) at the returned y (with the layout's κ and smoothing).
     pub cost: f64,
+    /// Refinement rounds run ([`super::Settings::refinements`]; 0 when the first minimizer
+    /// satisfied every exact constraint).
+    pub refinements: usize,
     /// Largest exact constraint value σ/ν of Tables I/II at the returned point (N): negative
     /// when every constraint holds, and then minus the margin by which they all hold.
     pub max_sigma: f64,

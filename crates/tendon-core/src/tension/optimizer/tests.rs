@@ -296,3 +296,71 @@ fn row_major_basis_and_both_kernel_paths_agree() {
     opt.basis_rows_mut()[5] = f64::INFINITY;
     assert!(opt.solve_in_place(&p, false).is_err());
 }
+
+/// f̄ = [f_z, t] = [0.5 + y, 1.5 + y] with f_z ∈ [`f_min`, `f_max`] and t ∈ [0.1, `t_max`].
+fn one_free(f_min: f64, f_max: f64, t_max: f64, settings: Settings) -> TensionOptimizer {
+    let contact = ContactSpec {
+        index: vec![0],
+        mu: 0.0,
+        f_min,
+        f_max: Some(f_max),
+        torsion: None,
+        weights: None,
+    };
+    let tendon = TendonSpec {
+        index: 1,
+        t_min: 0.1,
+        t_max: Some(t_max),
+        weights: None,
+    };
+    let layout = ProblemLayout::new(2, 1, 0.05, vec![contact], vec![tendon]);
+    TensionOptimizer::new(&layout, settings).unwrap()
+}
+
+/// A margin of 2 mN (f_z ∈ [0.998, 1.002] and t ≤ 2.002 hold by 2 mN at y = 0.5), far inside
+/// κ = 50 mN, with two upper bounds against one lower bound: the single minimization of (30)
+/// ends outside (its exterior branch starts at −κ, and the two upper bounds outweigh the lower
+/// one), the refinement rounds bring it inside, and the reported cost is the layout's.
+#[test]
+fn a_thin_margin_converges_after_refinement() {
+    let basis = DMatrix::from_row_slice(2, 1, &[1.0, 1.0]);
+    let p = [0.5, 1.5];
+    let mut single = one_free(
+        0.998,
+        1.002,
+        2.002,
+        Settings {
+            refinements: 0,
+            ..Settings::default()
+        },
+    );
+    let s = single.solve(&p, basis.as_view(), false).unwrap().clone();
+    assert_eq!(s.status, Status::Infeasible);
+    let mut opt = one_free(0.998, 1.002, 2.002, Settings::default());
+    let sol = opt.solve(&p, basis.as_view(), false).unwrap().clone();
+    assert_eq!(sol.status, Status::Converged, "{sol:?}");
+    assert!(sol.refinements > 0 && sol.refinements <= 6);
+    assert!(sol.max_sigma < 0.0 && sol.max_sigma >= -0.002 - 1e-12);
+    // The reported cost is V of (30) with the layout's κ at the returned point.
+    let check = cost_at(&mut opt, &sol.y);
+    assert!(
+        (sol.cost - check).abs() <= 1e-12 * check.abs(),
+        "{} {check}",
+        sol.cost
+    );
+    // A warm start after a refined solve starts from a fresh factor and converges again.
+    let again = opt.solve(&p, basis.as_view(), true).unwrap();
+    assert_eq!(again.status, Status::Converged);
+}
+
+/// An infeasible problem (f_z ≥ 3 needs t ≥ 4 > t_max = 1) runs every refinement round and stays
+/// infeasible, with the violations on the exact constraints.
+#[test]
+fn an_infeasible_problem_stays_infeasible_after_every_round() {
+    let basis = DMatrix::from_row_slice(2, 1, &[1.0, 1.0]);
+    let mut opt = one_free(3.0, 5.0, 1.0, Settings::default());
+    let sol = opt.solve(&[0.5, 1.5], basis.as_view(), false).unwrap();
+    assert_eq!(sol.status, Status::Infeasible);
+    assert_eq!(sol.refinements, 6);
+    assert!(sol.max_sigma > 0.0 && !sol.violations.is_empty());
+}

@@ -2,19 +2,19 @@
 //! force limits, the pulley catalogue, the optimizer and the ranking weights. Every key is
 //! documented in `examples/design.toml`; the bundled default is [`DEFAULT_TOML`].
 //!
-//! The sections are in [`sections`], their semantic checks in `validate`, and the location of
-//! TOML errors in `toml_error`. Errors name the key: TOML syntax and type errors become
+//! The sections are in [`sections`], their semantic checks in `validate`; TOML errors are located
+//! by [`tendon_core::source_error`]. Errors name the key: TOML syntax and type errors become
 //! [`TendonError::Parse`] with the line and the dotted key (`task.force`), semantic errors
 //! [`TendonError::InvalidArgument`] starting with the source name, then the key.
 
 pub mod sections;
-mod toml_error;
 mod validate;
 
 pub use sections::*;
 
 use super::mechanism::Kinematics;
 use serde::{Deserialize, Serialize};
+use tendon_core::source_error::toml_error;
 use tendon_core::{Result, TendonError};
 
 /// The bundled default: a three-joint finger like the TUB-PC finger with a fingertip-force task.
@@ -56,8 +56,15 @@ impl DesignConfig {
 
     /// Parses and validates TOML text; `source_name` names it in errors.
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<Self> {
-        let cfg: DesignConfig =
-            toml::from_str(text).map_err(|e| toml_error::toml_error(text, source_name, &e))?;
+        let cfg: DesignConfig = toml::from_str(text).map_err(|e| {
+            toml_error(
+                text,
+                source_name,
+                e.span(),
+                e.message(),
+                &["mechanism", "task"],
+            )
+        })?;
         cfg.validate().map_err(|e| match e {
             TendonError::InvalidArgument(m) => {
                 TendonError::InvalidArgument(format!("{source_name}: {m}"))
@@ -173,6 +180,13 @@ mod tests {
         assert!(e.contains("task.force"), "{e}");
         let e = err(&format!("{MINIMAL}[rank]\ntop = 0\n"));
         assert!(e.contains("rank.top"), "{e}");
+        // A range of three numbers was once read as its first two (issue 14).
+        let e = err(&MINIMAL.replace("[[0, 1], [0, 1]]", "[[0, 1], [0, 1, 3]]"));
+        assert!(
+            e.starts_with("d.toml:3: column 16, key `mechanism.joint_ranges`")
+                && e.contains("entry 2: 3 numbers, expected 2"),
+            "{e}"
+        );
     }
 
     #[test]

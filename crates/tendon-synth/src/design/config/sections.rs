@@ -70,6 +70,7 @@ pub struct Mechanism {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dh: Option<Vec<DhRow>>,
     /// Joint ranges `[min, max]` (rad).
+    #[serde(deserialize_with = "tendon_core::exact_len::arrays")]
     pub joint_ranges: Vec<[f64; 2]>,
     /// Configurations sampled per joint (a grid of `samples_per_joint`ⁿ).
     #[serde(default = "default_samples")]

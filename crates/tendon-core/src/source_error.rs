@@ -1,23 +1,34 @@
-//! TOML syntax and type errors as one line naming the source, line, column and dotted key.
+//! Errors located in a source text: a TOML parser's byte span and message become one line naming
+//! the source, line, column and dotted key. The TOML crate stays with its callers (tendon-synth's
+//! design files, tendon-sim's hand files); this module only needs the text and the span.
 
-use tendon_core::TendonError;
+use crate::error::TendonError;
+use std::ops::Range;
 
-/// A TOML error as one line: `source:line: column c, key `k`: message`. An error about the whole
-/// document (a missing top-level table) names no line and says so.
-pub(super) fn toml_error(text: &str, source_name: &str, e: &toml::de::Error) -> TendonError {
-    let message = one_line(e.message());
+/// A TOML error as one line: `source:line: column c, key `k`: message`, from the parser's
+/// `message` and byte `span` in `text`. An error about the whole document (no span, a span over
+/// all of it, or a missing field named in `top_level_tables`) names no line and says
+/// "top level".
+pub fn toml_error(
+    text: &str,
+    source_name: &str,
+    span: Option<Range<usize>>,
+    message: &str,
+    top_level_tables: &[&str],
+) -> TendonError {
+    let message = one_line(message);
     let parse = |line, message| TendonError::Parse {
         source_name: source_name.into(),
         line,
         message,
     };
-    let whole = |s: &std::ops::Range<usize>| s.start == 0 && s.end >= text.trim_end().len();
-    // The tables every configuration needs: missing, they are the document's fault, not a line's
+    let whole = |s: &Range<usize>| s.start == 0 && s.end >= text.trim_end().len();
+    // The tables every document needs: missing, they are the document's fault, not a line's
     // (toml points such errors at the first table).
-    let top_level = ["mechanism", "task"]
+    let top_level = top_level_tables
         .iter()
         .any(|t| message == format!("missing field `{t}`"));
-    let Some(span) = e.span().filter(|s| !whole(s) && !top_level) else {
+    let Some(span) = span.filter(|s| !whole(s) && !top_level) else {
         return parse(0, format!("top level: {message}"));
     };
     let start = span.start.min(text.len());
