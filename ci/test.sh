@@ -10,6 +10,8 @@ phase "cargo fmt --check"
 cargo fmt --all --check
 phase "cargo clippy -D warnings"
 cargo clippy --workspace --all-targets -- -D warnings
+phase "cargo doc -D warnings"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --quiet
 phase "cargo test"
 cargo test --workspace
 phase "wheel in a fresh venv"

@@ -26,7 +26,7 @@
 //! `finger.contact_latitude`: the chain closes exactly at t = 0.
 //!
 //! # Schema
-//! Top level: `gravity` [3]; tables `object` ([`ObjectSpec`]), `finger` ([`FingerSpec`]),
+//! Top level: `gravity` (3 numbers); tables `object` ([`ObjectSpec`]), `finger` ([`FingerSpec`]),
 //! `joints` and `pads` ([`ContactParams`]), `tendons` ([`TendonParams`]), `control`
 //! ([`ControlParams`]), `trajectory` ([`EllipseSpec`]). Unknown keys are errors.
 

@@ -12,7 +12,7 @@
 //!   the model built from it;
 //! - [`rigid`], [`contact`], [`tendons`], [`system`]: bodies, penalty contacts, tendon routes,
 //!   the assembled Ḡ, K̄ and the dynamics step;
-//! - [`trajectory`], [`reference`], [`control`]: the ellipse, (33), and (34)-(36);
+//! - [`trajectory`], [`mod@reference`], [`control`]: the ellipse, (33), and (34)-(36);
 //!   [`blocktri`]: the block-tridiagonal Cholesky that (33) solves with;
 //! - [`run`]: the loop and its summary; [`log`]: the MCAP file; [`plot`]: SVG figures.
 //!

@@ -131,7 +131,7 @@ impl SparseGbar {
 
     /// For every column a in order, calls `f(a, gₐᵀ X)` with X of `nrhs` columns stored row by
     /// row (`x[i * nrhs + r]`); `buf` holds the `nrhs` products when `nrhs` is not one of the
-    /// lane counts of [`lanes!`].
+    /// lane counts the `lanes!` macro unrolls.
     pub fn tmul_many(
         &self,
         x: &[f64],

@@ -67,7 +67,7 @@ pub struct DirectionTable {
 
 /// The base-3 index of a normalized row in `{-1,0,1}ⁿ`: digit `0 → 0`, `-1 → 1`, `+1 → 2`
 /// (the digit code of Algorithm 3, eq 30), joint 0 the most significant digit, so
-/// index = Σᵢ digit(row[i])·3^(n−1−i). The zero row has index 0 and `V_n` is `1..3ⁿ`.
+/// index = Σᵢ digit(row\[i\])·3^(n−1−i). The zero row has index 0 and `V_n` is `1..3ⁿ`.
 /// Entries must be −1, 0 or 1 (as in a [`NormalizedMatrix`]).
 pub fn vector_index(row: &[i8]) -> usize {
     row.iter().fold(0, |acc, &x| {

@@ -38,7 +38,7 @@ pub struct Margin {
     pub null_vector: Vec<f64>,
 }
 
-/// Numerical rank of `A` (SVD of the equilibrated `Â`, the rule of [`crate::linalg::rank`]).
+/// Numerical rank of `A` (SVD of the equilibrated `Â`, the rule of [`mod@crate::linalg::rank`]).
 pub fn numerical_rank(a: &StructureMatrix) -> usize {
     rank_as_given(&Scaled::new(a).hat)
 }
@@ -49,8 +49,8 @@ pub(crate) fn rank_as_given(a: &StructureMatrix) -> usize {
     rank_of_singular_values(a.m(), a.n(), s.as_slice())
 }
 
-/// The joints whose columns of `A` are linearly independent of the earlier kept ones (see
-/// [`JointEquations`]): the equations `Aᵀx = τ` of the other joints are combinations of theirs.
+/// The joints whose columns of `A` are linearly independent of the earlier kept ones (a
+/// column-pivoted elimination of Aᵀx = τ): the equations `Aᵀx = τ` of the other joints are combinations of theirs.
 pub fn independent_joints(a: &StructureMatrix) -> Vec<usize> {
     JointEquations::new(a).joints
 }

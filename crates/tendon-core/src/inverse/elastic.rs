@@ -43,7 +43,7 @@ fn stretch(a: &StructureMatrix, forces: &[f64], stiffness: &[f64], r_m: f64) -> 
 }
 
 /// Eq 60: motor positions `φ = A q + K⁻¹ f / R_m²` for joint positions `q` (rad) and the
-/// tendon forces `f` that hold the torque (e.g. from [`super::distribute`]).
+/// tendon forces `f` that hold the torque (e.g. from [`fn@super::distribute`]).
 pub fn motor_positions(
     a: &StructureMatrix,
     q: &[f64],

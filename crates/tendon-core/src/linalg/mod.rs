@@ -1,5 +1,5 @@
 //! Linear algebra shared by the analysis modules (as Clarabel.rs keeps `algebra/` apart from
-//! `solver/`): rank decisions by SVD with the crate's one rank-tolerance rule ([`rank`]) and the
+//! `solver/`): rank decisions by SVD with the crate's one rank-tolerance rule ([`mod@rank`]) and the
 //! equilibration of a matrix by row and column scaling ([`scaling`]).
 
 pub mod rank;

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ConnectionKind {
-    /// Unilateral point contact without friction: B = [e₃] (c = 1, normal force).
+    /// Unilateral point contact without friction: B = \[e₃\] (c = 1, normal force).
     FrictionlessPoint,
     /// Unilateral point contact with friction: B = [e₁ e₂ e₃] (c = 3).
     PointWithFriction,

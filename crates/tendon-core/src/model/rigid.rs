@@ -1,6 +1,6 @@
 //! Rigid-body kinematics (section II-A): twists, the exponential map, the product of
 //! exponentials (1), adjoints and body Jacobians. Conventions of Murray, Li & Sastry (the paper's
-//! ref. [16]): a twist is ξ = (v, ω), a wrench F = (f, m), both 6-vectors.
+//! ref. \[16\]): a twist is ξ = (v, ω), a wrench F = (f, m), both 6-vectors.
 
 use nalgebra::{Isometry3, Matrix3, Matrix6, Translation3, UnitQuaternion, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
