@@ -13,13 +13,20 @@ cargo clippy --workspace --all-targets -- -D warnings
 phase "cargo doc -D warnings"
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --quiet
 phase "cargo test"
-cargo test --workspace
+# The criterion benches are compiled (not run) by clippy above; leaving them out here keeps the
+# features of the shared dependencies those of the wheel's tree (criterion turns on serde's
+# `alloc`), so the wheel below reuses this build's artifacts.
+cargo test --workspace --exclude tendon-benches
 phase "wheel in a fresh venv"
 venv="${TENDON_TEST_VENV:-target/test-venv}"
 rm -rf "$venv"
 python3 -m venv "$venv"
 "$venv/bin/pip" install --quiet --upgrade pip
-"$venv/bin/pip" install --quiet ./crates/tendon-py
+# The wheel is built with the test build's profile (dev: dependencies and the tendon crates at
+# opt-level 2, debug assertions on), which reuses its artifacts instead of compiling the whole
+# tree again in release; the release wheel is what `pip install ./crates/tendon-py` gives a user
+# (CONTRIBUTING.md's release checklist builds and tests it).
+MATURIN_PEP517_ARGS="--profile dev" "$venv/bin/pip" install --quiet ./crates/tendon-py
 "$venv/bin/pip" install --quiet -r tests/python/requirements.txt
 phase "pytest"
 (cd tests/python && "../../$venv/bin/python" -m pytest -q)
