@@ -106,3 +106,26 @@ def test_bad_input_raises_value_error():
         opt.solve([0.0], [[1.0], [2.0]])
     with pytest.raises(ValueError, match="particular"):
         tendon.optimize_problem({"kappa": 1.0})
+
+
+def thin_margin(refinements):
+    # f̄ = [f_z, t] = [0.5 + y, 1.5 + y]: f_z in [0.998, 1.002] and t <= 2.002 hold by 2 mN at
+    # y = 0.5, far inside κ = 50 mN (issue 14 item 2).
+    return tendon.TensionOptimizer(
+        2,
+        1,
+        0.05,
+        contacts=[{"index": [0], "f_min": 0.998, "f_max": 1.002}],
+        tendons=[{"index": 1, "t_min": 0.1, "t_max": 2.002}],
+        settings={"refinements": refinements},
+    )
+
+
+def test_thin_margin_converges_with_refinement_rounds():
+    particular, basis = np.array([0.5, 1.5]), np.array([[1.0], [1.0]])
+    single = thin_margin(0).solve(particular, basis)
+    assert single["status"] == "infeasible" and single["refinements"] == 0
+    sol = thin_margin(6).solve(particular, basis)
+    assert sol["status"] == "converged", sol
+    assert 1 <= sol["refinements"] <= 6
+    assert -0.002 - 1e-12 <= sol["max_sigma"] < 0

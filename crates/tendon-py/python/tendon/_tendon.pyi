@@ -229,7 +229,8 @@ class TensionOptimizer:
     def solve(
         self, particular: VectorLike, basis: ArrayLike, warm_start: bool = False
     ) -> Dict[str, Any]:
-        """status, y, solution (f̄), cost, iterations, max_sigma, tensions, tau, sigma, violations."""
+        """status, y, solution (f̄), cost, iterations, refinements, max_sigma, tensions, tau, sigma,
+        violations."""
         ...
     def solve_batch(
         self, particulars: ArrayLike, basis: npt.NDArray[Any], warm_start: bool = True
