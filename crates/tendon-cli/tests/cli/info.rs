@@ -1,17 +1,10 @@
 //! `tendon info`: the number analysis from the command line.
 
-use std::process::Command;
-
-fn tendon(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_tendon"))
-        .args(args)
-        .output()
-        .expect("run tendon")
-}
+use crate::common::run;
 
 #[test]
 fn info_json_has_the_bounds() {
-    let out = tendon(&["info", "--dof", "3", "--json"]);
+    let out = run(&["info", "--dof", "3", "--json"], None);
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["analysis"]["m_min"], 4);
@@ -23,7 +16,7 @@ fn info_json_has_the_bounds() {
 
 #[test]
 fn info_bad_input_exits_2_with_one_line() {
-    let out = tendon(&["info", "--dof", "0"]);
+    let out = run(&["info", "--dof", "0"], None);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(err.lines().count(), 1, "{err}");

@@ -1,9 +1,7 @@
 //! `tendon enumerate` end to end: the counts of Ludvig's Table (n = 2, 3), the streamed classes in
 //! every format, `--all`, shards and bad input. Small sizes only (the debug build runs them).
 
-mod common;
-
-use common::{json, refused, text};
+use crate::common::{json, refused, text};
 use serde_json::Value;
 
 fn lines(out: &str) -> Vec<Value> {

@@ -2,9 +2,7 @@
 //! solution checked against f̄ = f̄_p + E y and every limit), `--write-reduced` round trip,
 //! `--margin`, stdin, the readable form and bad input.
 
-mod common;
-
-use common::{example, floats, json, refused, scratch, text};
+use crate::common::{example, floats, json, refused, scratch, text};
 use serde_json::Value;
 
 fn read(path: &str) -> Value {

@@ -1,6 +1,4 @@
-//! Helpers shared by the end-to-end tests of the `tendon` binary (one test file per subcommand).
-
-#![allow(dead_code)] // every test binary uses a different subset
+//! Helpers shared by the end-to-end tests of the `tendon` binary (one module per subcommand).
 
 use assert_cmd::Command;
 use std::path::PathBuf;

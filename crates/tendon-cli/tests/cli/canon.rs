@@ -1,9 +1,7 @@
 //! `tendon canon` end to end: the canonical form of Ludvig's Example 3, invariance under the
 //! group (tendon permutations, joint sign flips), the readable form and bad input.
 
-mod common;
-
-use common::{example, json, refused, text};
+use crate::common::{example, json, refused, text};
 use serde_json::Value;
 
 fn rows(v: &Value) -> Vec<Vec<i64>> {

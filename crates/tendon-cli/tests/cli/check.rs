@@ -1,36 +1,15 @@
 //! `tendon check` end to end: the built binary on the bundled examples, stdin, the text form
-//! and bad input (lives here because only this package's tests get `CARGO_BIN_EXE_tendon`).
+//! and bad input.
 
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
-
-fn tendon(args: &[&str], stdin: Option<&str>) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_tendon"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("runs the binary");
-    if let Some(text) = stdin {
-        child
-            .stdin
-            .take()
-            .unwrap()
-            .write_all(text.as_bytes())
-            .unwrap();
-    }
-    drop(child.stdin.take());
-    child.wait_with_output().unwrap()
-}
+use crate::common::{self, run};
 
 fn example(name: &str) -> String {
-    format!("{}/../../examples/{name}.json", env!("CARGO_MANIFEST_DIR"))
+    common::example(&format!("{name}.json"))
 }
 
 #[test]
 fn json_report_of_examples() {
-    let out = tendon(&["check", &example("family34_n3"), "--json"], None);
+    let out = run(&["check", &example("family34_n3"), "--json"], None);
     assert_eq!(out.status.code(), Some(0));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["n"], 3);
@@ -41,7 +20,7 @@ fn json_report_of_examples() {
     assert_eq!(v["passive_tendons"], serde_json::json!([]));
     assert!(v["reason"].is_null());
 
-    let out = tendon(&["check", &example("fig1"), "--json"], None);
+    let out = run(&["check", &example("fig1"), "--json"], None);
     assert_eq!(
         out.status.code(),
         Some(0),
@@ -55,7 +34,7 @@ fn json_report_of_examples() {
 
 #[test]
 fn readable_table_from_stdin_text() {
-    let out = tendon(&["check", "-"], Some("1 0\n1 0\n-1 0\n0 1\n0 -1\n"));
+    let out = run(&["check", "-"], Some("1 0\n1 0\n-1 0\n0 1\n0 -1\n"));
     assert_eq!(out.status.code(), Some(0));
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("verdict:  feasible"), "{text}");
@@ -64,7 +43,7 @@ fn readable_table_from_stdin_text() {
         text.contains("warning:  tendons 1 and 2 are parallel"),
         "{text}"
     );
-    let out = tendon(&["check", &example("eq7")], None);
+    let out = run(&["check", &example("eq7")], None);
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(
         text.contains("q1  q2") && text.contains("t3   0  -1"),
@@ -74,7 +53,7 @@ fn readable_table_from_stdin_text() {
 
 #[test]
 fn limited_joints_reason() {
-    let out = tendon(
+    let out = run(
         &["check", "-", "--json"],
         Some("[[1, 1], [-1, 1], [1, -1]]"),
     );
@@ -95,12 +74,12 @@ fn bad_input_exits_2_with_one_line() {
         (r#"{"matrix": [[1, "NaN"]]}"#, "not finite"),
         ("1 x\n", "'x' is neither a number"),
     ] {
-        let out = tendon(&["check", "-"], Some(input));
+        let out = run(&["check", "-"], Some(input));
         assert_eq!(out.status.code(), Some(2), "{input}");
         let err = String::from_utf8(out.stderr).unwrap();
         assert_eq!(err.lines().count(), 1, "{err}");
         assert!(err.contains(needle), "{err}");
     }
-    let out = tendon(&["check", "/nonexistent/matrix.json"], None);
+    let out = run(&["check", "/nonexistent/matrix.json"], None);
     assert_eq!(out.status.code(), Some(2));
 }

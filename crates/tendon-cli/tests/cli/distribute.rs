@@ -2,9 +2,7 @@
 //! f ≥ 0), the elastic motor positions (eq 60), the inverse position task (eqs 13-14) and bad
 //! input.
 
-mod common;
-
-use common::{example, floats, json, refused, text};
+use crate::common::{example, floats, json, refused, text};
 
 /// Ludvig Fig. 3 / eq (7), rows = tendons.
 const EQ7: [[f64; 2]; 3] = [[1.0, 1.0], [-1.0, 1.0], [0.0, -1.0]];

@@ -2,22 +2,16 @@
 //! `distribute` reading the exported MJCF, plus every bad input of issue 11 (exit 2, one line
 //! naming the file and the element, nothing written).
 
+use crate::common::{self, run};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn tendon(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tendon"))
-        .args(args)
-        .output()
-        .expect("runs the binary")
+    run(args, None)
 }
 
-/// A fresh scratch directory for one test.
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tendon-mjcf-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch(&format!("mjcf-{name}"))
 }
 
 /// A small two-joint design problem with one explicit feasible structure (fast to synthesize).

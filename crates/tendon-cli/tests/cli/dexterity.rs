@@ -1,9 +1,7 @@
 //! `tendon dexterity` end to end: UD1/UF1 of a structure matrix, the spherical mechanism (local and
 //! global measures, the inversion symmetry of its designs), the readable form and bad input.
 
-mod common;
-
-use common::{example, floats, json, refused, text};
+use crate::common::{example, floats, json, refused, text};
 
 #[test]
 fn structure_matrix_measures() {

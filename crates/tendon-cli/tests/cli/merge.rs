@@ -1,9 +1,7 @@
 //! `tendon merge` end to end: shard counts add up to the unsharded counts, shard streams merge
 //! back into the unsharded stream, and bad or overlapping inputs are refused.
 
-mod common;
-
-use common::{refused, run, scratch, text};
+use crate::common::{refused, run, scratch, text};
 
 fn write(dir: &std::path::Path, name: &str, body: &str) -> String {
     let path = dir.join(name);

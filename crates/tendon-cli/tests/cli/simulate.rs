@@ -1,9 +1,7 @@
 //! `tendon simulate` end to end on 0.05 s of the default hand (fast in the debug build): the MCAP
 //! file, the plots, the JSON summary, a hand file, and bad input.
 
-mod common;
-
-use common::{json, refused, scratch, text};
+use crate::common::{json, refused, scratch, text};
 
 #[test]
 fn short_run_writes_log_plots_and_summary() {
@@ -57,7 +55,7 @@ fn short_run_writes_log_plots_and_summary() {
 
     // The same run with the bundled hand given as a file: an identical log (byte for byte).
     let hand = dir.join("hand.toml");
-    std::fs::write(&hand, include_str!("../../tendon-sim/src/hand.toml")).unwrap();
+    std::fs::write(&hand, include_str!("../../../tendon-sim/src/hand.toml")).unwrap();
     let out2 = dir.join("run2.mcap").display().to_string();
     let t = text(
         &[
@@ -99,7 +97,7 @@ fn bad_input_exits_2_with_one_line() {
     );
     let hand = dir.join("bad-hand.toml");
     let text =
-        include_str!("../../tendon-sim/src/hand.toml").replacen("radius", "radius = -1.0\n#", 1);
+        include_str!("../../../tendon-sim/src/hand.toml").replacen("radius", "radius = -1.0\n#", 1);
     std::fs::write(&hand, text).unwrap();
     let hand = hand.display().to_string();
     refused(

@@ -1,0 +1,16 @@
+//! End-to-end tests of the `tendon` binary, one module per subcommand, in one test binary (one
+//! link instead of one per file).
+
+mod common;
+
+mod canon;
+mod check;
+mod dexterity;
+mod distribute;
+mod enumerate;
+mod info;
+mod merge;
+mod mjcf;
+mod optimize;
+mod simulate;
+mod synth;
