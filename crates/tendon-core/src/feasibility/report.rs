@@ -100,17 +100,24 @@ pub fn check_with_progress(
     } else {
         None
     };
-    let (feasible, rank, certificate, passive_tendons, method, lp_margin) = match exact {
-        Some((feasible, rank, certificate, passive, method)) => {
-            let lp_margin = if rank == n {
+    let (parts, lp_margin) = match exact {
+        Some(parts) => {
+            let lp_margin = if parts.rank == n {
                 Some(lp::margin(hat)?)
             } else {
                 None
             };
-            (feasible, rank, certificate, passive, method, lp_margin)
+            (parts, lp_margin)
         }
         None => lp_report(hat, progress)?,
     };
+    let Parts {
+        feasible,
+        rank,
+        certificate,
+        passive: passive_tendons,
+        method,
+    } = parts;
     let margin = lp_margin.as_ref().map_or(0.0, |mg| mg.margin);
     let null_vector = lp_margin
         .filter(|_| feasible)
@@ -148,17 +155,15 @@ pub fn check_with_progress(
     })
 }
 
-type Parts = (bool, usize, Option<Vec<f64>>, Vec<usize>, Method);
-
-/// [`Parts`] with the margin LP of the LP path.
-type LpParts = (
-    bool,
-    usize,
-    Option<Vec<f64>>,
-    Vec<usize>,
-    Method,
-    Option<lp::Margin>,
-);
+/// The verdict's parts that the exact and the LP paths each find.
+struct Parts {
+    feasible: bool,
+    rank: usize,
+    /// A direction c with A c ≥ 0, c ≠ 0 (infeasible only), in the coordinates of the path.
+    certificate: Option<Vec<f64>>,
+    passive: Vec<usize>,
+    method: Method,
+}
 
 /// The exact certificate (integer `c`, `A c ≥ 0`) and the method used.
 fn exact_certificate(a: &NormalizedMatrix) -> Result<(Option<Vec<i64>>, Method)> {
@@ -199,7 +204,13 @@ fn exact_report(a: &NormalizedMatrix) -> Result<Parts> {
         }
     })?;
     let certificate = c.map(|c| c.iter().map(|&x| x as f64).collect());
-    Ok((feasible, rank, certificate, passive, method))
+    Ok(Parts {
+        feasible,
+        rank,
+        certificate,
+        passive,
+        method,
+    })
 }
 
 fn without_row(a: &NormalizedMatrix, j: usize) -> Result<NormalizedMatrix> {
@@ -213,7 +224,10 @@ fn without_row(a: &NormalizedMatrix, j: usize) -> Result<NormalizedMatrix> {
 /// The LP parts of the report for an equilibrated `a`, with the margin LP when rank `a` = n.
 /// The certificate is polished ([`polish`]). The passive tendons come from the margin LP's
 /// strictly positive null vector ([`passive::passive_from_null_vector`]).
-fn lp_report(a: &StructureMatrix, progress: &mut dyn FnMut(usize, usize)) -> Result<LpParts> {
+fn lp_report(
+    a: &StructureMatrix,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<(Parts, Option<lp::Margin>)> {
     let rank = lp::rank_as_given(a);
     let margin = if rank == a.n() {
         Some(lp::margin(a)?)
@@ -230,7 +244,14 @@ fn lp_report(a: &StructureMatrix, progress: &mut dyn FnMut(usize, usize)) -> Res
         Some(mg) if feasible => passive::passive_from_null_vector(a, &mg.null_vector, progress)?,
         _ => Vec::new(),
     };
-    Ok((feasible, rank, certificate, passive, Method::Lp, margin))
+    let parts = Parts {
+        feasible,
+        rank,
+        certificate,
+        passive,
+        method: Method::Lp,
+    };
+    Ok((parts, margin))
 }
 
 /// Removes the solver noise from an LP certificate `c` (`A c ≥ 0` up to about 1e-8) of an
