@@ -2,7 +2,9 @@
 //! core): the whole 3 s default run (reference (33), 3000 control steps (34)-(36) and dynamics
 //! steps), and its parts at the initial state — one control step (distribution (21), (23) and
 //! the warm-started optimizer) and one linearly implicit dynamics step. The real-time factor is
-//! 3 s over the `simulate/default_3s` time.
+//! 3 s over the `simulate/default_3s` time. `default_3s_logged` is the same run writing the
+//! MCAP log on the second thread (zstd chunks), `log_zstd` / `log_lz4` / `log_none` encode the
+//! finished run's log alone on one thread (their sizes are printed once).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -10,7 +12,9 @@ use tendon_sim::control::Controller;
 use tendon_sim::reference::{self, Reference};
 use tendon_sim::system::System;
 use tendon_sim::trajectory::Ellipse;
-use tendon_sim::{Hand, SimOptions, simulate};
+use tendon_sim::{
+    Compression, Hand, LogOptions, Logging, SimOptions, mcap_bytes, simulate, simulate_logged,
+};
 
 fn bench(c: &mut Criterion) {
     let hand = Hand::default_hand();
@@ -19,6 +23,37 @@ fn bench(c: &mut Criterion) {
     group.bench_function("default_3s", |b| {
         b.iter(|| simulate(black_box(&hand), &SimOptions::default()).unwrap())
     });
+    group.bench_function("default_3s_logged", |b| {
+        b.iter(|| {
+            simulate_logged(
+                black_box(&hand),
+                &SimOptions::default(),
+                &mut |_, _| {},
+                Some(Logging {
+                    options: LogOptions::default(),
+                    mcap: true,
+                    live: None,
+                }),
+            )
+            .unwrap()
+        })
+    });
+    let res = simulate(&hand, &SimOptions::default()).unwrap();
+    for (name, compression) in [
+        ("log_zstd", Compression::Zstd),
+        ("log_lz4", Compression::Lz4),
+        ("log_none", Compression::None),
+    ] {
+        let opts = LogOptions {
+            compression,
+            ..LogOptions::default()
+        };
+        let size = mcap_bytes(&res, &opts).unwrap().len();
+        eprintln!("simulate/{name}: {size} bytes");
+        group.bench_function(name, |b| {
+            b.iter(|| mcap_bytes(black_box(&res), &opts).unwrap())
+        });
+    }
     let sys = System::new(hand.clone());
     let st = sys.initial_state();
     let traj = Ellipse {

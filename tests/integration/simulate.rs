@@ -2,6 +2,8 @@
 //! of the bundled default hand (in process; a few tens of seconds in the debug build), plus
 //! reproducibility and bad input.
 
+use foxglove::Decode;
+use foxglove::messages as fx;
 use mcap::MessageStream;
 use std::collections::BTreeMap;
 use tendon_sim::{self as sim, Hand, LogOptions, SimOptions};
@@ -15,15 +17,32 @@ fn run(duration: f64, preload: f64) -> sim::SimResult {
     sim::simulate(&Hand::default_hand(), &opts).expect("simulation runs")
 }
 
-fn topics(bytes: &[u8]) -> BTreeMap<String, Vec<serde_json::Value>> {
-    let mut out: BTreeMap<String, Vec<serde_json::Value>> = BTreeMap::new();
+/// The JSON topics' messages, and the protobuf ones' (log time, bytes).
+type Topics = (
+    BTreeMap<String, Vec<serde_json::Value>>,
+    BTreeMap<String, Vec<(u64, Vec<u8>)>>,
+);
+
+fn topics(bytes: &[u8]) -> Topics {
+    let mut json: BTreeMap<String, Vec<serde_json::Value>> = BTreeMap::new();
+    let mut proto: BTreeMap<String, Vec<(u64, Vec<u8>)>> = BTreeMap::new();
     for m in MessageStream::new(bytes).expect("an MCAP file") {
         let m = m.expect("a message");
+        if m.channel.message_encoding == "protobuf" {
+            let schema = m.channel.schema.as_ref().expect("a schema");
+            assert_eq!(schema.encoding, "protobuf");
+            assert!(schema.name.starts_with("foxglove."));
+            proto
+                .entry(m.channel.topic.clone())
+                .or_default()
+                .push((m.log_time, m.data.to_vec()));
+            continue;
+        }
         assert_eq!(m.channel.message_encoding, "json");
         let v: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON message");
-        out.entry(m.channel.topic.clone()).or_default().push(v);
+        json.entry(m.channel.topic.clone()).or_default().push(v);
     }
-    out
+    (json, proto)
 }
 
 #[test]
@@ -34,7 +53,8 @@ fn default_run_meets_the_acceptance_checks() {
     let s = &res.summary;
     assert_eq!(s.control_steps, 3000);
     // Tracking after the first 0.5 s.
-    assert!(s.tracking_rms_m < 1e-3, "RMS {} m", s.tracking_rms_m);
+    let rms = s.tracking_rms_m.expect("a 3 s run has a tracking RMS");
+    assert!(rms < 1e-3, "RMS {rms} m");
     assert_eq!(s.infeasible_steps, 0);
     assert_eq!(s.converged_steps, 3000);
     // The extrapolated warm start: most steps start at a minimizer to tolerance.
@@ -107,7 +127,7 @@ fn default_run_meets_the_acceptance_checks() {
     );
     // The log reads back with the expected topics and counts.
     let bytes = sim::mcap_bytes(&res, &LogOptions::default()).unwrap();
-    let t = topics(&bytes);
+    let (t, p) = topics(&bytes);
     let n = res.records.len();
     for topic in [
         "/object/reference",
@@ -118,12 +138,55 @@ fn default_run_meets_the_acceptance_checks() {
     ] {
         assert_eq!(t[topic].len(), n, "{topic}");
     }
-    assert_eq!(t["/tf"].len(), hand.bodies.len() * (n / 10 + 1));
-    // The scene is sent at t = 0 and then once a simulated second (for late-joining viewers).
-    assert_eq!(t["/scene"].len(), 4);
+    // /tf, /scene and the poses every 10 control steps, decoded with the SDK's types.
+    for topic in [
+        "/tf",
+        "/scene",
+        "/object/reference/pose",
+        "/object/actual/pose",
+    ] {
+        assert_eq!(p[topic].len(), n / 10 + 1, "{topic}");
+    }
+    for (time, data) in &p["/tf"] {
+        let tf = fx::FrameTransforms::decode(&data[..]).expect("FrameTransforms");
+        assert_eq!(tf.transforms.len(), hand.bodies.len(), "t = {time}");
+    }
+    let mut arrows_seen = 0;
+    for (k, (time, data)) in p["/scene"].iter().enumerate() {
+        let scene = fx::SceneUpdate::decode(&data[..]).expect("SceneUpdate");
+        let entity = |id: &str| {
+            scene
+                .entities
+                .iter()
+                .find(|e| e.id == id)
+                .unwrap_or_else(|| panic!("entity {id} at {time}"))
+        };
+        assert_eq!(entity("tendons").lines.len(), 24);
+        // Each strip runs through its route's points.
+        for (line, route) in entity("tendons").lines.iter().zip(&hand.tendons) {
+            assert_eq!(line.points.len(), route.points.len());
+        }
+        let active = match (10 * k).checked_sub(1) {
+            Some(i) => {
+                let r = &res.records[i];
+                assert_eq!(*time, (r.t * 1e9).round() as u64);
+                r.world_force.iter().filter(|f| f.norm() > 1e-6).count()
+            }
+            None => 0,
+        };
+        assert_eq!(entity("contacts").arrows.len(), active, "t = {time}");
+        arrows_seen += active;
+        let path = &entity("reference").lines[0].points;
+        assert!(path.len() > 100, "{} points", path.len());
+        let last = res.records.last().unwrap().reference;
+        let end = path.last().unwrap();
+        assert!((end.x - last.x).abs() + (end.y - last.y).abs() + (end.z - last.z).abs() < 1e-12);
+        assert!(scene.entities.len() >= hand.bodies.len() + 4);
+    }
+    assert!(arrows_seen > 0);
     assert_eq!(t["/tendons"][0]["tensions"].as_array().unwrap().len(), 24);
     assert_eq!(t["/contacts"][0]["contacts"].as_array().unwrap().len(), 12);
-    assert!(t["/tf"][0]["timestamp"]["nsec"].is_u64());
+    assert!(t["/tendons"][0]["timestamp"]["nsec"].is_u64());
     // Plots are SVG documents.
     for (name, svg) in sim::plot::plots(&res) {
         assert!(
@@ -139,6 +202,68 @@ fn identical_inputs_give_identical_files() {
     let b = sim::mcap_bytes(&run(0.02, 0.01), &LogOptions::default()).unwrap();
     assert!(a.len() > 1000);
     assert!(a == b, "two runs differ");
+}
+
+#[test]
+fn the_log_written_while_running_equals_the_replay() {
+    let opts = SimOptions {
+        duration: 0.05,
+        settle: 0.02,
+        preload: 0.01,
+    };
+    for compression in [
+        sim::Compression::Zstd,
+        sim::Compression::Lz4,
+        sim::Compression::None,
+    ] {
+        let log = LogOptions {
+            viz_every: 3,
+            compression,
+            hand_toml: None,
+        };
+        let (res, bytes) = sim::simulate_logged(
+            &Hand::default_hand(),
+            &opts,
+            &mut |_, _| {},
+            Some(sim::Logging {
+                options: log.clone(),
+                mcap: true,
+                live: None,
+            }),
+        )
+        .unwrap();
+        let streamed = bytes.expect("asked for");
+        assert_eq!(res.records.len(), 50);
+        assert_eq!(res.frames.len(), 51);
+        assert!(
+            streamed == sim::mcap_bytes(&res, &log).unwrap(),
+            "{compression:?}"
+        );
+        let (_, p) = topics(&streamed);
+        assert_eq!(p["/scene"].len(), 50 / 3 + 1);
+        // The same run without a log: the same records.
+        let plain = sim::simulate(&Hand::default_hand(), &opts).unwrap();
+        assert_eq!(plain.records, res.records);
+        assert!(res.summary.logging_wall_s > 0.0);
+        assert_eq!(plain.summary.logging_wall_s, 0.0);
+    }
+}
+
+#[test]
+fn short_runs_have_no_tracking_figure_instead_of_nan() {
+    let res = sim::simulate(
+        &Hand::default_hand(),
+        &SimOptions {
+            duration: 0.1,
+            ..SimOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(res.summary.tracking_rms_m, None);
+    assert_eq!(res.summary.tracking_max_m, None);
+    let v = serde_json::to_value(&res.summary).unwrap();
+    assert!(v["tracking_rms_m"].is_null());
+    assert!(v["tracking_max_all_m"].as_f64().unwrap() > 0.0);
 }
 
 #[test]

@@ -49,8 +49,8 @@ def test_mcap_reads_back(run):
     n = len(res["time"])
     for topic in ["/object/reference", "/object/actual", "/tendons", "/contacts", "/optimizer"]:
         assert counts[topic] == n
-    assert counts["/tf"] == 10 * (n // 10 + 1)
-    assert schemas["/tf"] == "foxglove.FrameTransform"
+    assert counts["/tf"] == n // 10 + 1
+    assert schemas["/tf"] == "foxglove.FrameTransforms"
     assert schemas["/scene"] == "foxglove.SceneUpdate"
 
 
@@ -66,4 +66,4 @@ def open_default():
     import pathlib
 
     root = pathlib.Path(__file__).resolve().parents[2]
-    return (root / "crates/tendon-core/src/sim/hand.toml").read_text()
+    return (root / "crates/tendon-sim/src/hand.toml").read_text()

@@ -3,7 +3,7 @@
 use crate::convert::{py_err, to_array1, to_array2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use tendon_sim::{self as sim, Hand, HandSpec, LogOptions, SimOptions};
+use tendon_sim::{self as sim, Compression, Hand, HandSpec, LogOptions, Logging, SimOptions};
 
 /// Simulates the three-finger hand of Gabiccini, Branchetti & Bicchi (ICRA 2011), section VI.
 ///
@@ -11,8 +11,10 @@ use tendon_sim::{self as sim, Hand, HandSpec, LogOptions, SimOptions};
 ///     hand: path of a hand description (TOML); the bundled default when None.
 ///     hand_toml: the description as TOML text (instead of a path).
 ///     duration: simulated time in seconds (default 3).
-///     out: if given, the MCAP log is written there (atomically).
-///     viz_every: write /tf every this many control steps.
+///     out: if given, the MCAP log is written there (atomically; the path is checked before
+///         the run), encoded on a second thread while the simulation runs.
+///     viz_every: write /tf, /scene and the object poses every this many control steps.
+///     compression: chunk compression of the log, "zstd" (default), "lz4" or "none".
 ///
 /// Returns:
 ///     dict with numpy arrays ``time`` (n), ``object_position`` (n×3, m),
@@ -20,12 +22,14 @@ use tendon_sim::{self as sim, Hand, HandSpec, LogOptions, SimOptions};
 ///     ``tensions`` (n×r commanded, N), ``actual_tensions`` (n×r), ``contact_forces``
 ///     (n×s mean penalty force components in their contact frames), ``commanded_forces`` (n×s),
 ///     ``sigma`` (n×(3·connections), Table I values of the actual forces), and
-///     ``contact_names``, ``contact_offsets``, ``tendon_names`` (lists) and ``summary`` (dict).
+///     ``contact_names``, ``contact_offsets``, ``tendon_names`` (lists) and ``summary`` (dict;
+///     ``tracking_rms_m`` and ``tracking_max_m`` are None for runs no longer than 0.5 s).
 ///
 /// Raises:
 ///     ValueError: bad hand description or duration, or a failed simulation.
 #[pyfunction]
-#[pyo3(signature = (hand=None, hand_toml=None, duration=3.0, out=None, viz_every=10))]
+#[pyo3(signature = (hand=None, hand_toml=None, duration=3.0, out=None, viz_every=10, compression="zstd"))]
+#[allow(clippy::too_many_arguments)]
 fn simulate_hand<'py>(
     py: Python<'py>,
     hand: Option<std::path::PathBuf>,
@@ -33,7 +37,17 @@ fn simulate_hand<'py>(
     duration: f64,
     out: Option<std::path::PathBuf>,
     viz_every: usize,
+    compression: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let compression = Compression::parse(compression).ok_or_else(|| {
+        pyo3::exceptions::PyValueError::new_err(format!(
+            "compression {compression:?}: expected zstd, lz4 or none"
+        ))
+    })?;
+    if let Some(p) = &out {
+        tendon_core::io::check_writable(p, false).map_err(py_err)?;
+    }
+    let mut text = None;
     let spec = match (hand, hand_toml) {
         (Some(_), Some(_)) => {
             return Err(pyo3::exceptions::PyValueError::new_err(
@@ -41,31 +55,47 @@ fn simulate_hand<'py>(
             ));
         }
         (Some(p), None) => {
-            let text = std::fs::read_to_string(&p).map_err(|e| {
+            let t = std::fs::read_to_string(&p).map_err(|e| {
                 pyo3::exceptions::PyValueError::new_err(format!("{}: {e}", p.display()))
             })?;
-            HandSpec::from_toml(&text, &p.display().to_string()).map_err(py_err)?
+            let spec = HandSpec::from_toml(&t, &p.display().to_string()).map_err(py_err)?;
+            text = Some(t);
+            spec
         }
-        (None, Some(t)) => HandSpec::from_toml(&t, "<hand_toml>").map_err(py_err)?,
-        (None, None) => HandSpec::default_hand(),
+        (None, Some(t)) => {
+            let spec = HandSpec::from_toml(&t, "<hand_toml>").map_err(py_err)?;
+            text = Some(t);
+            spec
+        }
+        (None, None) => {
+            text = Some(sim::DEFAULT_HAND.to_string());
+            HandSpec::default_hand()
+        }
     };
     let model = Hand::build(&spec).map_err(py_err)?;
-    let res = sim::simulate(
-        &model,
-        &SimOptions {
-            duration,
-            ..SimOptions::default()
+    let logging = out.as_ref().map(|_| Logging {
+        options: LogOptions {
+            viz_every: viz_every.max(1),
+            compression,
+            hand_toml: text,
         },
-    )
-    .map_err(py_err)?;
-    if let Some(p) = out {
-        let bytes = sim::mcap_bytes(
-            &res,
-            &LogOptions {
-                viz_every: viz_every.max(1),
-            },
-        )
+        mcap: true,
+        live: None,
+    });
+    let (res, bytes) = py
+        .detach(|| {
+            sim::simulate_logged(
+                &model,
+                &SimOptions {
+                    duration,
+                    ..SimOptions::default()
+                },
+                &mut |_, _| {},
+                logging,
+            )
+        })
         .map_err(py_err)?;
+    if let (Some(p), Some(bytes)) = (out, bytes) {
         tendon_core::io::write_atomic(&p, &bytes).map_err(py_err)?;
     }
     let r = &res.records;

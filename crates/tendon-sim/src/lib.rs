@@ -36,5 +36,7 @@ pub mod tendons;
 pub mod trajectory;
 
 pub use hand::{DEFAULT_HAND, Hand, HandSpec};
-pub use log::{LogOptions, mcap_bytes};
-pub use run::{SimOptions, SimResult, Summary, simulate, simulate_with_progress};
+pub use log::{Compression, Live, LogOptions, mcap_bytes};
+pub use run::{
+    Logging, SimOptions, SimResult, Summary, simulate, simulate_logged, simulate_with_progress,
+};

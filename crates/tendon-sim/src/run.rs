@@ -11,13 +11,15 @@
 
 use super::control::{Controller, table_one};
 use super::hand::Hand;
+use super::log::{Live, LogOptions, LogOutput, Logger};
 use super::reference::{self, Reference};
 use super::system::{State, System};
 use super::trajectory::Ellipse;
-use tendon_core::error::{Result, TendonError};
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
+use std::sync::mpsc::{SyncSender, sync_channel};
 use std::time::Instant;
+use tendon_core::error::{Result, TendonError};
 
 /// Options of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,6 +80,9 @@ pub struct StepRecord {
     pub cost: f64,
     /// Largest σ/ν of the commanded solution.
     pub max_sigma_commanded: f64,
+    /// Contact point of body k of every connection at the start of the period ({P}, m): where
+    /// the scene draws the force arrows.
+    pub contact_points: Vec<Vector3<f64>>,
 }
 
 /// Body poses at a control step, for the 3-D view.
@@ -98,10 +103,11 @@ pub struct Summary {
     pub control_steps: usize,
     /// Dynamics steps.
     pub dynamics_steps: usize,
-    /// RMS distance of the object barycentre from the reference after `settle` s (m).
-    pub tracking_rms_m: f64,
-    /// Largest such distance after `settle` s (m).
-    pub tracking_max_m: f64,
+    /// RMS distance of the object barycentre from the reference after `settle` s (m); `None`
+    /// (JSON `null`) when the run is no longer than `settle`.
+    pub tracking_rms_m: Option<f64>,
+    /// Largest such distance after `settle` s (m); `None` likewise.
+    pub tracking_max_m: Option<f64>,
     /// Largest distance over the whole run (m).
     pub tracking_max_all_m: f64,
     /// Smallest commanded tension (N).
@@ -111,10 +117,20 @@ pub struct Summary {
     pub max_sigma: f64,
     /// Largest σ/ν reported by the optimizer for its commanded solution.
     pub max_sigma_commanded: f64,
-    /// Simulated time over wall-clock time of the simulation (reference, control, dynamics).
+    /// Simulated time over the wall-clock time of the whole run ([`Summary::wall_time_s`]).
     pub real_time_factor: f64,
-    /// Wall-clock time of the simulation (s).
+    /// Wall-clock time of the whole run (s): setup, loop and the end of the logging (the CLI
+    /// measures from the start of the command to the last file written).
     pub wall_time_s: f64,
+    /// Simulated time over the wall-clock time of the loop alone ([`Summary::loop_wall_s`]).
+    pub loop_real_time_factor: f64,
+    /// Wall-clock time of the control loop (s).
+    pub loop_wall_s: f64,
+    /// Wall-clock time of the setup: model, reference (33), controller, preload (s).
+    pub setup_wall_s: f64,
+    /// Wall-clock time the logging thread spent encoding and writing (s; in parallel with the
+    /// loop, 0 without a log).
+    pub logging_wall_s: f64,
     /// Mean wall-clock time of a control step: distribution (21), (23) and optimizer (µs).
     pub control_time_mean_us: f64,
     /// Largest control step time (µs).
@@ -150,6 +166,8 @@ pub struct SimResult {
     pub offsets: Vec<usize>,
     /// One record per control step.
     pub records: Vec<StepRecord>,
+    /// Reference barycentre of the object at every control step from t = 0 (m, {P}).
+    pub reference_path: Vec<Vector3<f64>>,
     /// Body poses at every control step (and at t = 0 first).
     pub frames: Vec<Frame>,
     /// Summary.
@@ -167,6 +185,74 @@ pub fn simulate_with_progress(
     opts: &SimOptions,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<SimResult> {
+    Ok(simulate_logged(hand, opts, progress, None)?.0)
+}
+
+/// The log of a run written while it runs, by [`simulate_logged`].
+pub struct Logging {
+    /// What to log and how.
+    pub options: LogOptions,
+    /// Write an MCAP file (returned as bytes).
+    pub mcap: bool,
+    /// Publish to a live Foxglove server, paced at its speed.
+    pub live: Option<Live>,
+}
+
+/// Frames and records in flight between the loop and the logging thread: a bounded queue, so
+/// that a slow consumer (a paced live server) holds the loop back instead of buffering.
+const LOG_QUEUE: usize = 64;
+
+type LogItem = (usize, Frame, Option<StepRecord>);
+type LogThread = std::thread::JoinHandle<Result<(LogOutput, Vec<StepRecord>, Vec<Frame>)>>;
+
+fn spawn_logger(
+    hand: &Hand,
+    offsets: &[usize],
+    reference_path: &[Vector3<f64>],
+    logging: Logging,
+    steps: usize,
+) -> Result<(SyncSender<LogItem>, LogThread)> {
+    let (tx, rx) = sync_channel::<LogItem>(LOG_QUEUE);
+    let (hand, offsets, path) = (hand.clone(), offsets.to_vec(), reference_path.to_vec());
+    let handle = std::thread::Builder::new()
+        .name("tendon-log".into())
+        .spawn(move || {
+            let mut log = Logger::new(
+                &hand,
+                &offsets,
+                &path,
+                &logging.options,
+                logging.mcap,
+                logging.live,
+            )?;
+            let mut records = Vec::with_capacity(steps);
+            let mut frames = Vec::with_capacity(steps + 1);
+            for (n, frame, rec) in rx {
+                log.step(n, &frame, rec.as_ref())?;
+                frames.push(frame);
+                records.extend(rec);
+            }
+            Ok((log.finish()?, records, frames))
+        })
+        .map_err(|e| TendonError::Solver(format!("cannot start the logging thread: {e}")))?;
+    Ok((tx, handle))
+}
+
+fn join_logger(handle: LogThread) -> Result<(LogOutput, Vec<StepRecord>, Vec<Frame>)> {
+    handle
+        .join()
+        .map_err(|_| TendonError::Solver("the logging thread panicked".into()))?
+}
+
+/// [`simulate_with_progress`], logging while it runs: the frames and records go through a
+/// bounded queue to a second thread that encodes them ([`Logger`]) into an MCAP file (returned)
+/// and/or a live server, so the loop does not wait for the encoding.
+pub fn simulate_logged(
+    hand: &Hand,
+    opts: &SimOptions,
+    progress: &mut dyn FnMut(usize, usize),
+    logging: Option<Logging>,
+) -> Result<(SimResult, Option<Vec<u8>>)> {
     if !(opts.duration.is_finite() && opts.duration > 0.0 && opts.duration <= 600.0) {
         return Err(TendonError::InvalidArgument(format!(
             "duration must be in (0, 600] s, got {}",
@@ -215,12 +301,50 @@ pub fn simulate_with_progress(
             sys.step(&mut st, &mut sc, h);
         }
     }
-    let mut records = Vec::with_capacity(steps);
-    let mut frames = Vec::with_capacity(steps + 1);
-    frames.push(Frame {
-        t: 0.0,
-        poses: st.bodies.iter().map(|b| b.pose).collect(),
-    });
+    let reference_path: Vec<Vector3<f64>> = reference
+        .states
+        .iter()
+        .map(|s| s[hand.object].position())
+        .collect();
+    let mut log = match logging {
+        Some(l) => Some(spawn_logger(hand, &sys.offsets, &reference_path, l, steps)?),
+        None => None,
+    };
+    let mut records = Vec::with_capacity(if log.is_some() { 0 } else { steps });
+    let mut frames = Vec::with_capacity(if log.is_some() { 0 } else { steps + 1 });
+    // Hands a frame to the logging thread, or keeps it; a closed queue means the logger
+    // failed: its error is reported at the join.
+    let mut keep = |n: usize,
+                    frame: Frame,
+                    rec: Option<StepRecord>,
+                    log: &mut Option<(SyncSender<LogItem>, LogThread)>|
+     -> Result<()> {
+        match log {
+            Some((tx, _)) => {
+                if tx.send((n, frame, rec)).is_err() {
+                    let (_, handle) = log.take().expect("present");
+                    join_logger(handle)?;
+                    return Err(TendonError::Solver("the logging thread stopped".into()));
+                }
+            }
+            None => {
+                frames.push(frame);
+                records.extend(rec);
+            }
+        }
+        Ok(())
+    };
+    keep(
+        0,
+        Frame {
+            t: 0.0,
+            poses: st.bodies.iter().map(|b| b.pose).collect(),
+        },
+        None,
+        &mut log,
+    )?;
+    let setup_wall = start.elapsed().as_secs_f64();
+    let loop_start = Instant::now();
     let (mut solve_total, mut solve_max) = (0.0f64, 0.0f64);
     let mut max_pen: f64 = 0.0;
     let obj = hand.object;
@@ -230,6 +354,7 @@ pub fn simulate_with_progress(
         for g in sc.geometry().0 {
             max_pen = max_pen.max(-g.disp.z);
         }
+        let contact_points: Vec<Vector3<f64>> = sc.geometry().0.iter().map(|g| g.p_k).collect();
         let sol = ctl.step(&sys, &st, sc.geometry().1, &reference, k)?;
         let el = t0.elapsed().as_secs_f64() * 1e6;
         solve_total += el;
@@ -268,9 +393,14 @@ pub fn simulate_with_progress(
             )));
         }
         let t = (k + 1) as f64 * dt;
-        records.push(StepRecord {
+        let rpos = reference.states[k + 1][obj].position();
+        let frame = Frame {
             t,
-            reference: reference.states[k + 1][obj].position(),
+            poses: st.bodies.iter().map(|b| b.pose).collect(),
+        };
+        let rec = StepRecord {
+            t,
+            reference: rpos,
             position: ob.position(),
             orientation: ob.pose.rotation,
             velocity: ob.v,
@@ -286,19 +416,28 @@ pub fn simulate_with_progress(
             iterations,
             cost,
             max_sigma_commanded: msc,
-        });
-        frames.push(Frame {
-            t,
-            poses: st.bodies.iter().map(|b| b.pose).collect(),
-        });
+            contact_points,
+        };
+        keep(k + 1, frame, Some(rec), &mut log)?;
         progress(k + 1, steps);
     }
     sys.prepare(&st, &mut sc);
     for g in sc.geometry().0 {
         max_pen = max_pen.max(-g.disp.z);
     }
+    let loop_wall = loop_start.elapsed().as_secs_f64();
+    let (mcap, logging_wall) = match log {
+        Some((tx, handle)) => {
+            drop(tx);
+            let (out, r, f) = join_logger(handle)?;
+            records = r;
+            frames = f;
+            (out.mcap, out.busy_s)
+        }
+        None => (None, 0.0),
+    };
     let wall = start.elapsed().as_secs_f64();
-    let summary = summarize(
+    let mut summary = summarize(
         hand,
         &records,
         opts,
@@ -310,13 +449,21 @@ pub fn simulate_with_progress(
         &reference,
         sub,
     );
-    Ok(SimResult {
-        hand: hand.clone(),
-        offsets: sys.offsets.clone(),
-        records,
-        frames,
-        summary,
-    })
+    summary.loop_wall_s = loop_wall;
+    summary.loop_real_time_factor = opts.duration / loop_wall;
+    summary.setup_wall_s = setup_wall;
+    summary.logging_wall_s = logging_wall;
+    Ok((
+        SimResult {
+            hand: hand.clone(),
+            offsets: sys.offsets.clone(),
+            records,
+            frames,
+            reference_path,
+            summary,
+        },
+        mcap,
+    ))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -341,11 +488,8 @@ fn summarize(
         .filter(|(t, _)| *t > opts.settle)
         .map(|e| e.1)
         .collect();
-    let rms = if late.is_empty() {
-        f64::NAN
-    } else {
-        (late.iter().map(|e| e * e).sum::<f64>() / late.len() as f64).sqrt()
-    };
+    let rms = (!late.is_empty())
+        .then(|| (late.iter().map(|e| e * e).sum::<f64>() / late.len() as f64).sqrt());
     let spec = &hand.spec.tendons;
     let mut max_sigma = f64::NEG_INFINITY;
     let mut min_tension = f64::INFINITY;
@@ -372,7 +516,7 @@ fn summarize(
         control_steps: records.len(),
         dynamics_steps: records.len() * sub,
         tracking_rms_m: rms,
-        tracking_max_m: late.iter().cloned().fold(0.0, f64::max),
+        tracking_max_m: (!late.is_empty()).then(|| late.iter().cloned().fold(0.0, f64::max)),
         tracking_max_all_m: err.iter().map(|e| e.1).fold(0.0, f64::max),
         min_tension,
         max_sigma,
@@ -382,6 +526,10 @@ fn summarize(
             .fold(f64::NEG_INFINITY, f64::max),
         real_time_factor: opts.duration / wall,
         wall_time_s: wall,
+        loop_real_time_factor: f64::NAN,
+        loop_wall_s: f64::NAN,
+        setup_wall_s: f64::NAN,
+        logging_wall_s: 0.0,
         control_time_mean_us: solve_total / records.len() as f64,
         control_time_max_us: solve_max,
         iterations_mean: records.iter().map(|r| r.iterations as f64).sum::<f64>()

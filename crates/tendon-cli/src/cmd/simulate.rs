@@ -1,15 +1,20 @@
 //! `tendon simulate`: the three-finger hand of section VI (Gabiccini et al.), written as an MCAP
-//! log for Foxglove, SVG plots and a JSON summary.
+//! log for Foxglove and/or served live over the Foxglove WebSocket protocol, SVG plots and a
+//! JSON summary.
 //!
 //! JSON summary keys (see `tendon_sim::Summary`): `duration`, `control_steps`,
-//! `dynamics_steps`, `tracking_rms_m` (after the first 0.5 s), `tracking_max_m` (same window),
-//! `tracking_max_all_m`, `min_tension`, `max_sigma` (largest Table I value of the actual contact
-//! forces and Table II value of the commanded tensions; negative when all hold),
-//! `max_sigma_commanded`, `real_time_factor`, `wall_time_s`, `control_time_mean_us`,
-//! `control_time_max_us`, `iterations_mean`, `converged_steps`, `iteration_cap_steps`,
-//! `infeasible_steps`, `free_parameters`, `flexor_mean` (tendons 1, 3 of the last finger),
-//! `antagonist_mean` (its tendons 2, 4, 6, 7, 8), `tendon5_mean`,
-//! `max_penetration_m`, `reference_residual`, plus `out` and `plots` (the files written).
+//! `dynamics_steps`, `tracking_rms_m` (after the first 0.5 s; `null` for runs no longer than
+//! that), `tracking_max_m` (same window, `null` likewise), `tracking_max_all_m`, `min_tension`,
+//! `max_sigma` (largest Table I value of the actual contact forces and Table II value of the
+//! commanded tensions; negative when all hold), `max_sigma_commanded`, `real_time_factor`
+//! (simulated time over `wall_time_s`), `wall_time_s` (the whole command: hand, setup, loop,
+//! logging, files written), `loop_real_time_factor`, `loop_wall_s`, `setup_wall_s`,
+//! `logging_wall_s` (the logging thread's encoding and writing, in parallel with the loop),
+//! `control_time_mean_us`, `control_time_max_us`, `iterations_mean`, `converged_steps`,
+//! `iteration_cap_steps`, `infeasible_steps`, `free_parameters`, `flexor_mean` (tendons 1, 3
+//! of the last finger), `antagonist_mean` (its tendons 2, 4, 6, 7, 8), `tendon5_mean`,
+//! `max_penetration_m`, `reference_residual`, plus `out` (the MCAP file or `null`), `plots`
+//! (the files written) and `live` (the server address or `null`).
 //! Wall-clock figures appear only here, never in the MCAP file, which is byte-identical for
 //! identical inputs.
 
@@ -18,27 +23,44 @@ use crate::failure::CliError;
 use crate::output::{print_json, write_file};
 use crate::progress;
 use std::path::PathBuf;
-use tendon_sim::{self as sim, Hand, HandSpec, LogOptions, SimOptions};
+use std::time::Instant;
+use tendon_sim::{self as sim, Compression, Hand, HandSpec, LogOptions, Logging, SimOptions};
+
+/// Address of `--live` without a value: loopback only.
+pub const DEFAULT_LIVE: &str = "127.0.0.1:8765";
 
 /// Arguments of `tendon simulate`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Hand description (TOML); the bundled default hand when absent.
+    /// Hand description (TOML, keys in docs/hand.md); the bundled default hand when absent.
     #[arg(long)]
     pub hand: Option<PathBuf>,
+    /// Print the bundled hand description (TOML) on stdout and exit.
+    #[arg(long)]
+    pub print_default: bool,
     /// Reference trajectory of the object (only `ellipse`).
     #[arg(long, default_value = "ellipse")]
     pub trajectory: String,
     /// Simulated time (s).
     #[arg(long, default_value_t = 3.0)]
     pub duration: f64,
-    /// Output MCAP file.
-    #[arg(long)]
-    pub out: PathBuf,
+    /// Output MCAP file (required unless --live).
+    #[arg(long, required_unless_present_any = ["live", "print_default"])]
+    pub out: Option<PathBuf>,
+    /// Serve the run over the Foxglove WebSocket protocol at ADDR (host:port; 127.0.0.1:8765
+    /// when no value is given), paced at --speed × wall-clock time.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = DEFAULT_LIVE)]
+    pub live: Option<String>,
+    /// With --live: simulated seconds per wall-clock second.
+    #[arg(long, default_value_t = 1.0)]
+    pub speed: f64,
+    /// Chunk compression of the MCAP file: zstd, lz4 or none.
+    #[arg(long, default_value = "zstd")]
+    pub compression: String,
     /// Directory for the SVG plots (created if missing).
     #[arg(long)]
     pub plots: Option<PathBuf>,
-    /// Write `/tf` every N control steps.
+    /// Write `/tf`, `/scene` and the object poses every N control steps.
     #[arg(long, default_value_t = 10)]
     pub viz_every: usize,
     /// Print the JSON summary on stdout.
@@ -46,8 +68,28 @@ pub struct Args {
     pub json: bool,
 }
 
+fn live_addr(s: &str) -> Result<(String, u16), CliError> {
+    let bad = || {
+        CliError::input(format!(
+            "--live {s}: expected host:port, e.g. {DEFAULT_LIVE}"
+        ))
+    };
+    let (host, port) = s.rsplit_once(':').ok_or_else(bad)?;
+    let port: u16 = port.parse().map_err(|_| bad())?;
+    let host = host.trim_start_matches('[').trim_end_matches(']');
+    if host.is_empty() {
+        return Err(bad());
+    }
+    Ok((host.to_string(), port))
+}
+
 /// Runs `tendon simulate`.
 pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
+    let start = Instant::now();
+    if args.print_default {
+        print!("{}", sim::DEFAULT_HAND);
+        return Ok(());
+    }
     if args.trajectory != "ellipse" {
         return Err(CliError::input(format!(
             "unknown trajectory '{}' (available: ellipse)",
@@ -57,34 +99,91 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
     if args.viz_every == 0 {
         return Err(CliError::input("--viz-every must be at least 1"));
     }
-    let spec = match &args.hand {
+    if !(args.speed.is_finite() && args.speed > 0.0) {
+        return Err(CliError::input(format!(
+            "--speed must be a positive number, got {}",
+            args.speed
+        )));
+    }
+    let compression = Compression::parse(&args.compression).ok_or_else(|| {
+        CliError::input(format!(
+            "--compression {}: expected zstd, lz4 or none",
+            args.compression
+        ))
+    })?;
+    // Every output is checked before the run: a bad path fails now, with nothing written.
+    if let Some(out) = &args.out {
+        tendon_core::io::check_writable(out, false)?;
+    }
+    if let Some(dir) = &args.plots {
+        tendon_core::io::check_writable(dir, true)?;
+    }
+    let live_addr = args.live.as_deref().map(live_addr).transpose()?;
+    let (spec, text) = match &args.hand {
         Some(p) => {
             let text = std::fs::read_to_string(p)
                 .map_err(|e| CliError::input(format!("{}: {e}", p.display())))?;
-            HandSpec::from_toml(&text, &p.display().to_string())?
+            (HandSpec::from_toml(&text, &p.display().to_string())?, text)
         }
-        None => HandSpec::default_hand(),
+        None => (HandSpec::default_hand(), sim::DEFAULT_HAND.to_string()),
     };
     let hand = Hand::build(&spec)?;
+    let (server, live) = match &live_addr {
+        Some((host, port)) => {
+            let ctx = foxglove::Context::new();
+            let server = foxglove::WebSocketServer::new()
+                .name("tendon simulate")
+                .context(&ctx)
+                .bind(host.clone(), *port)
+                .start_blocking()
+                .map_err(|e| CliError::input(format!("--live {host}:{port}: {e}")))?;
+            let addr = format!("ws://{host}:{}", server.port());
+            eprintln!(
+                "tendon: serving the run at {addr} (Foxglove: Open connection → Foxglove WebSocket)"
+            );
+            (
+                Some((server, addr)),
+                Some(sim::Live::new(&ctx, args.speed)?),
+            )
+        }
+        None => (None, None),
+    };
     let steps = (args.duration * spec.control.rate_hz).round().max(0.0) as u64;
     let bar = progress::bar(global, steps, "control steps");
     let opts = SimOptions {
         duration: args.duration,
         ..SimOptions::default()
     };
-    let res = sim::simulate_with_progress(&hand, &opts, &mut |done, _| {
-        if done % 50 == 0 {
-            bar.set_position(done as u64);
-        }
-    })?;
-    bar.finish_and_clear();
-    let bytes = sim::mcap_bytes(
-        &res,
-        &LogOptions {
+    let logging = Logging {
+        options: LogOptions {
             viz_every: args.viz_every,
+            compression,
+            hand_toml: Some(text),
         },
-    )?;
-    write_file(&args.out, &bytes)?;
+        mcap: args.out.is_some(),
+        live,
+    };
+    let result = sim::simulate_logged(
+        &hand,
+        &opts,
+        &mut |done, _| {
+            if done % 50 == 0 {
+                bar.set_position(done as u64);
+            }
+        },
+        Some(logging),
+    );
+    bar.finish_and_clear();
+    let live_url = server.map(|(s, addr)| {
+        // Let the clients receive the last messages before the server closes.
+        std::thread::sleep(std::time::Duration::from_millis(200));
+        s.stop().wait_blocking();
+        addr
+    });
+    let (res, bytes) = result?;
+    if let (Some(out), Some(bytes)) = (&args.out, &bytes) {
+        write_file(out, bytes)?;
+    }
     let mut written = Vec::new();
     if let Some(dir) = &args.plots {
         std::fs::create_dir_all(dir)
@@ -95,22 +194,29 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
             written.push(path.display().to_string());
         }
     }
-    let s = &res.summary;
+    let mut s = res.summary.clone();
+    // The whole command, from reading the hand to the last file written.
+    s.wall_time_s = start.elapsed().as_secs_f64();
+    s.real_time_factor = s.duration / s.wall_time_s;
+    let out_name = args.out.as_ref().map(|p| p.display().to_string());
     if args.json {
-        let mut v = serde_json::to_value(s)?;
-        v["out"] = serde_json::json!(args.out.display().to_string());
+        let mut v = serde_json::to_value(&s)?;
+        v["out"] = serde_json::json!(out_name);
         v["plots"] = serde_json::json!(written);
+        v["live"] = serde_json::json!(live_url);
         print_json(&v)?;
     } else {
+        let mm = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.3} mm", 1e3 * v));
         println!(
-            "{} control steps, tracking RMS {:.3} mm (after 0.5 s), max {:.3} mm, min tension {:.3} N, max sigma {:.3} N, real-time factor {:.1}; wrote {}",
+            "{} control steps, tracking RMS {} (after 0.5 s), max {}, min tension {:.3} N, max sigma {:.3} N, real-time factor {:.1} (loop {:.1}); wrote {}",
             s.control_steps,
-            1e3 * s.tracking_rms_m,
-            1e3 * s.tracking_max_m,
+            mm(s.tracking_rms_m),
+            mm(s.tracking_max_m),
             s.min_tension,
             s.max_sigma,
             s.real_time_factor,
-            args.out.display()
+            s.loop_real_time_factor,
+            out_name.as_deref().unwrap_or("no file")
         );
     }
     Ok(())
