@@ -20,8 +20,6 @@ from foxglove_schemas_protobuf.PoseInFrame_pb2 import PoseInFrame
 from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
 from mcap.reader import make_reader
 
-import tendon
-
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUNDLED = ROOT / "crates/tendon-sim/src/hand.toml"
 
@@ -36,6 +34,8 @@ def tendon_bin():
 
 @pytest.fixture(scope="module")
 def default_run(tmp_path_factory):
+    import tendon  # the extension; the CLI tests below need only the binary
+
     out = tmp_path_factory.mktemp("fox") / "run.mcap"
     res = tendon.simulate_hand(out=str(out))
     return res, out

@@ -141,10 +141,9 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
             eprintln!(
                 "tendon: serving the run at {addr} (Foxglove: Open connection → Foxglove WebSocket)"
             );
-            (
-                Some((server, addr)),
-                Some(sim::Live::new(&ctx, args.speed)?),
-            )
+            let live = sim::Live::new(&ctx, args.speed)?;
+            // The server holds the context weakly: it lives until the server stops.
+            (Some((server, addr, ctx)), Some(live))
         }
         None => (None, None),
     };
@@ -174,7 +173,7 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
         Some(logging),
     );
     bar.finish_and_clear();
-    let live_url = server.map(|(s, addr)| {
+    let live_url = server.map(|(s, addr, _ctx)| {
         // Let the clients receive the last messages before the server closes.
         std::thread::sleep(std::time::Duration::from_millis(200));
         s.stop().wait_blocking();
