@@ -3,8 +3,8 @@
 //! steps), and its parts at the initial state — one control step (distribution (21), (23) and
 //! the warm-started optimizer) and one linearly implicit dynamics step. The real-time factor is
 //! 3 s over the `simulate/default_3s` time. `default_3s_logged` is the same run writing the
-//! MCAP log on the second thread (zstd chunks), `log_zstd` / `log_lz4` / `log_none` encode the
-//! finished run's log alone on one thread (their sizes are printed once).
+//! MCAP log on the second thread (lz4 chunks, the default), `log_zstd` / `log_lz4` / `log_none`
+//! encode the finished run's log alone on one thread (their sizes are printed once).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;

@@ -14,7 +14,9 @@ use tendon_sim::{self as sim, Compression, Hand, HandSpec, LogOptions, Logging, 
 ///     out: if given, the MCAP log is written there (atomically; the path is checked before
 ///         the run), encoded on a second thread while the simulation runs.
 ///     viz_every: write /tf, /scene and the object poses every this many control steps.
-///     compression: chunk compression of the log, "zstd" (default), "lz4" or "none".
+///     compression: chunk compression of the log: "lz4" (default; fast enough that the
+///         logging thread keeps up with the simulation), "zstd" (smaller files, slower) or
+///         "none"; anything else raises ValueError before the run.
 ///
 /// Returns:
 ///     dict with numpy arrays ``time`` (n), ``object_position`` (n×3, m),
@@ -28,7 +30,7 @@ use tendon_sim::{self as sim, Compression, Hand, HandSpec, LogOptions, Logging, 
 /// Raises:
 ///     ValueError: bad hand description or duration, or a failed simulation.
 #[pyfunction]
-#[pyo3(signature = (hand=None, hand_toml=None, duration=3.0, out=None, viz_every=10, compression="zstd"))]
+#[pyo3(signature = (hand=None, hand_toml=None, duration=3.0, out=None, viz_every=10, compression="lz4"))]
 #[allow(clippy::too_many_arguments)]
 fn simulate_hand<'py>(
     py: Python<'py>,
@@ -41,14 +43,13 @@ fn simulate_hand<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let compression = Compression::parse(compression).ok_or_else(|| {
         pyo3::exceptions::PyValueError::new_err(format!(
-            "compression {compression:?}: expected zstd, lz4 or none"
+            "compression {compression:?}: expected lz4, zstd or none"
         ))
     })?;
     if let Some(p) = &out {
         tendon_core::io::check_writable(p, false).map_err(py_err)?;
     }
-    let mut text = None;
-    let spec = match (hand, hand_toml) {
+    let (spec, text) = match (hand, hand_toml) {
         (Some(_), Some(_)) => {
             return Err(pyo3::exceptions::PyValueError::new_err(
                 "give hand or hand_toml, not both",
@@ -59,25 +60,17 @@ fn simulate_hand<'py>(
                 pyo3::exceptions::PyValueError::new_err(format!("{}: {e}", p.display()))
             })?;
             let spec = HandSpec::from_toml(&t, &p.display().to_string()).map_err(py_err)?;
-            text = Some(t);
-            spec
+            (spec, t)
         }
-        (None, Some(t)) => {
-            let spec = HandSpec::from_toml(&t, "<hand_toml>").map_err(py_err)?;
-            text = Some(t);
-            spec
-        }
-        (None, None) => {
-            text = Some(sim::DEFAULT_HAND.to_string());
-            HandSpec::default_hand()
-        }
+        (None, Some(t)) => (HandSpec::from_toml(&t, "<hand_toml>").map_err(py_err)?, t),
+        (None, None) => (HandSpec::default_hand(), sim::DEFAULT_HAND.to_string()),
     };
     let model = Hand::build(&spec).map_err(py_err)?;
     let logging = out.as_ref().map(|_| Logging {
         options: LogOptions {
             viz_every: viz_every.max(1),
             compression,
-            hand_toml: text,
+            hand_toml: Some(text),
         },
         mcap: true,
         live: None,

@@ -29,8 +29,8 @@
 //! control and dynamics periods).
 //!
 //! Reproducibility: the file contains only simulated quantities (no wall-clock time, no host
-//! names), messages in a fixed order, single-threaded chunk compression, so identical inputs
-//! give byte-identical files. The wall-clock figures are reported only in the JSON summary.
+//! names), messages in a fixed order, single-threaded chunk compression (LZ4 by default), so
+//! identical inputs give byte-identical files. The wall-clock figures are reported only in the JSON summary.
 
 use super::hand::Hand;
 use super::run::{Frame, StepRecord};
@@ -57,11 +57,12 @@ pub const ACTIVE_FORCE_N: f64 = 1e-6;
 pub enum Compression {
     /// Uncompressed chunks.
     None,
-    /// LZ4 frames.
-    Lz4,
-    /// Zstandard (single-threaded, level 0 = the library default): the default, see the README's
-    /// log-size table for the measurement.
+    /// LZ4 frames (the library's default level): the default, chosen by measurement (the
+    /// README's log size and speed table): the logging thread stays cheaper than the loop.
     #[default]
+    Lz4,
+    /// Zstandard (single-threaded, the library's default level 3): smaller files, but its
+    /// compression alone costs the logging thread about as much as the whole loop.
     Zstd,
 }
 
@@ -581,7 +582,7 @@ impl Logger {
     pub fn step(&mut self, n: usize, frame: &Frame, rec: Option<&StepRecord>) -> Result<()> {
         let t0 = Instant::now();
         let t = frame.t;
-        if n % self.viz == 0 {
+        if n.is_multiple_of(self.viz) {
             let tf = fx::FrameTransforms {
                 transforms: frame
                     .poses
@@ -709,7 +710,7 @@ pub fn reference_points(reference: &[Vector3<f64>]) -> Vec<fx::Point3> {
     let stride = reference.len().div_ceil(120).max(1);
     let mut path: Vec<fx::Point3> = reference.iter().step_by(stride).map(fp3).collect();
     if let Some(last) = reference.last()
-        && (reference.len() - 1) % stride != 0
+        && !(reference.len() - 1).is_multiple_of(stride)
     {
         path.push(fp3(last));
     }

@@ -54,8 +54,9 @@ pub struct Args {
     /// With --live: simulated seconds per wall-clock second.
     #[arg(long, default_value_t = 1.0)]
     pub speed: f64,
-    /// Chunk compression of the MCAP file: zstd, lz4 or none.
-    #[arg(long, default_value = "zstd")]
+    /// Chunk compression of the MCAP file: lz4 (fast, the default), zstd (smaller, slower) or
+    /// none.
+    #[arg(long, default_value = "lz4")]
     pub compression: String,
     /// Directory for the SVG plots (created if missing).
     #[arg(long)]
@@ -107,7 +108,7 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
     }
     let compression = Compression::parse(&args.compression).ok_or_else(|| {
         CliError::input(format!(
-            "--compression {}: expected zstd, lz4 or none",
+            "--compression {}: expected lz4, zstd or none",
             args.compression
         ))
     })?;

@@ -264,7 +264,11 @@ def simulate_hand(
     duration: float = 3.0,
     out: Optional[str] = None,
     viz_every: int = 10,
+    compression: str = "lz4",
 ) -> Dict[str, Any]:
     """Simulate the three-finger hand; numpy arrays of time, object pose, reference, tensions,
-    contact forces and Table I values, plus the JSON summary (see the Rust docs)."""
+    contact forces and Table I values, plus the JSON summary (see the Rust docs). With ``out``
+    the MCAP log is written there (path checked before the run), its chunks compressed with
+    ``compression``: "lz4" (default, fast), "zstd" (smaller, slower) or "none"
+    (ValueError otherwise)."""
     ...
