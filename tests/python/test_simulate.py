@@ -62,6 +62,22 @@ def test_bad_input_raises_value_error():
         tendon.simulate_hand(hand_toml=text)
 
 
+def test_compression_is_chosen_and_checked(tmp_path):
+    # The chunks carry the compression asked for; lz4 is the default.
+    for arg, name in [(None, "lz4"), ("lz4", "lz4"), ("zstd", "zstd"), ("none", "")]:
+        out = tmp_path / f"{arg}.mcap"
+        kw = {} if arg is None else {"compression": arg}
+        tendon.simulate_hand(duration=0.01, out=str(out), **kw)
+        with open(out, "rb") as f:
+            summary = make_reader(f).get_summary()
+        assert {c.compression for c in summary.chunk_indexes} == {name}
+    # An unknown one is refused before the run: nothing written.
+    bad = tmp_path / "bad.mcap"
+    with pytest.raises(ValueError, match="compression"):
+        tendon.simulate_hand(duration=0.01, out=str(bad), compression="gzip")
+    assert not bad.exists()
+
+
 def open_default():
     import pathlib
 
