@@ -189,10 +189,10 @@ fn euler_angles_round_trip_and_samples_are_rotations() {
 #[test]
 fn crank_has_unilateral_singularities_where_sigma_does_not_vanish() {
     let curve = crank_curve(360).unwrap();
-    let zero_uf: Vec<_> = curve.iter().filter(|c| c.1 == 0.0).collect();
+    let zero_uf: Vec<_> = curve.iter().filter(|c| c.uf1 == 0.0).collect();
     assert!(!zero_uf.is_empty() && zero_uf.len() < curve.len());
-    assert!(zero_uf.iter().any(|c| c.2 > 0.1));
-    assert!(curve.iter().any(|c| c.1 > 0.0));
+    assert!(zero_uf.iter().any(|c| c.sigma > 0.1));
+    assert!(curve.iter().any(|c| c.uf1 > 0.0));
 }
 
 #[test]

@@ -102,6 +102,40 @@ fn shards_merged_equal_the_whole_run() {
 }
 
 #[test]
+fn the_lazy_stream_equals_the_visitor_and_runs_only_what_is_taken() {
+    for (n, m, include_infeasible, shard) in [
+        (3, 5, false, Shard::WHOLE),
+        (3, 4, true, Shard::WHOLE),
+        (3, 6, false, Shard::new(1, 3).unwrap()),
+    ] {
+        let spec = EnumerationSpec {
+            dof: n,
+            tendons: m,
+            include_infeasible,
+            shard,
+        };
+        let mut visited = Vec::new();
+        enumerate::enumerate_classes(&spec, |r| visited.push(r)).unwrap();
+        let streamed: Vec<ClassRecord> = enumerate::Enumeration::new(spec)
+            .unwrap()
+            .into_stream()
+            .collect();
+        assert!(!visited.is_empty());
+        assert_eq!(streamed, visited, "{n}x{m} {include_infeasible} {shard}");
+    }
+    // n = 3, m = 6 has at least 256 work units; the first class needs only the first batch.
+    let job = enumerate::Enumeration::new(EnumerationSpec::new(3, 6)).unwrap();
+    let units = job.tasks();
+    let mut stream = job.into_stream();
+    assert!(stream.next().is_some());
+    assert!(
+        stream.units_done() < units,
+        "{} of {units} work units run for one class",
+        stream.units_done()
+    );
+}
+
+#[test]
 fn output_does_not_depend_on_the_thread_count() {
     let run = |threads| {
         rayon::ThreadPoolBuilder::new()

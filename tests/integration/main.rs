@@ -5,5 +5,6 @@ mod dexterity;
 mod enumerate;
 mod feasibility;
 mod inverse;
+mod modules;
 mod simulate;
 mod tension;

@@ -321,7 +321,8 @@ mod model {
 }
 
 mod files {
-    use tendon_core::tension::problem::{Problem, parse_problem};
+    use tendon_core::tension::Status;
+    use tendon_core::tension::problem::{Problem, ProblemReport, parse_problem};
 
     fn load(name: &str) -> Problem {
         let path = format!("{}/../examples/problems/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -337,26 +338,36 @@ mod files {
         ] {
             let a = load(model).solve(true).unwrap();
             let b = load(reduced).solve(true).unwrap();
-            assert_eq!(a.status, "converged");
+            assert_eq!(a.solution.status, Status::Converged);
             assert!(a.residual.unwrap() < 1e-9);
-            assert_eq!(a.status, b.status);
-            for (x, y) in a.solution.iter().zip(&b.solution) {
+            assert_eq!(a.solution.status, b.solution.status);
+            for (x, y) in a.solution.fbar.iter().zip(&b.solution.fbar) {
                 assert!(
                     (x - y).abs() < 1e-6 * (1.0 + x.abs()),
                     "{model}: {x} vs {y}"
                 );
             }
             // The barrier keeps a margin below clarabel's maximum.
-            assert!(-a.max_sigma <= a.margin.unwrap() + 1e-9);
+            assert!(-a.solution.max_sigma <= a.margin.unwrap() + 1e-9);
         }
     }
 
     #[test]
     fn infeasible_example_names_its_violations() {
         let r = load("infeasible_reduced.json").solve(true).unwrap();
-        assert_eq!(r.status, "infeasible");
+        assert_eq!(r.solution.status, Status::Infeasible);
         assert!(r.margin.unwrap() < 0.0);
         let json = serde_json::to_value(&r).unwrap();
+        assert_eq!(json["status"], "infeasible");
+        // The report is the solution's keys (f̄ as "solution") plus residual and margin, and
+        // reads back as the same report.
+        assert_eq!(
+            json["solution"].as_array().unwrap().len(),
+            r.solution.fbar.len()
+        );
+        assert!(json.get("residual").is_none() && json.get("margin").is_some());
+        let back: ProblemReport = serde_json::from_value(json.clone()).unwrap();
+        assert_eq!(back, r);
         let kinds: Vec<&str> = json["violations"]
             .as_array()
             .unwrap()
@@ -364,7 +375,18 @@ mod files {
             .map(|v| v["kind"].as_str().unwrap())
             .collect();
         assert_eq!(kinds, ["min_normal", "min_tension"]);
-        for key in ["status", "y", "solution", "cost", "iterations", "max_sigma"] {
+        for key in [
+            "status",
+            "y",
+            "solution",
+            "cost",
+            "iterations",
+            "hessians",
+            "max_sigma",
+            "tensions",
+            "tau",
+            "sigma",
+        ] {
             assert!(json.get(key).is_some(), "{key}");
         }
     }

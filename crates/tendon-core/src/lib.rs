@@ -17,6 +17,7 @@ pub mod feasibility;
 pub mod inverse;
 pub mod io;
 pub mod kernels;
+pub mod layout;
 pub mod matrix;
 pub mod model;
 pub mod number;

@@ -1,10 +1,80 @@
-//! Conversions between Python values (numpy arrays, nested lists) and core types, and the error
-//! mapping: every `TendonError` becomes `ValueError` with the same message as the CLI's.
+//! Conversions between Python values (numpy arrays, nested lists, dicts) and core types, and the
+//! error mapping: every `TendonError` becomes `ValueError` with the same message as the CLI's.
+//! Serde types cross by `pythonize` (dicts and lists directly, no JSON text in between).
 
-use numpy::{PyArray1, PyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyMapping, PyString};
+use pythonize::{PythonizeMappingType, PythonizeTypes, PythonizeUnnamedMappingAdapter};
 use tendon_core::{StructureMatrix, TendonError};
+
+/// A Python value (dict, list, number, str, None) → a serde type; errors become `ValueError`
+/// naming `what` (e.g. `contacts: missing field `f_min``).
+pub fn from_py<T: serde::de::DeserializeOwned>(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<T> {
+    pythonize::depythonize(obj).map_err(|e| PyValueError::new_err(format!("{what}: {e}")))
+}
+
+/// A serde value → Python objects (structs and maps as dicts, sequences as lists), shaped like
+/// the JSON the CLI writes: map keys are strings (an integer key 4 becomes "4", as in JSON).
+pub fn to_py<'py, T: serde::Serialize>(py: Python<'py>, v: &T) -> PyResult<Bound<'py, PyAny>> {
+    pythonize::pythonize_custom::<JsonShape, _>(py, v)
+        .map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+/// The pythonize types of [`to_py`]: dicts with string keys, lists.
+struct JsonShape;
+
+impl PythonizeTypes for JsonShape {
+    type Map = StrKeyDict;
+    type NamedMap = PythonizeUnnamedMappingAdapter<PyDict>;
+    type List = PyList;
+}
+
+/// A dict whose keys are made strings with `str(key)` (JSON object keys are strings).
+struct StrKeyDict;
+
+impl PythonizeMappingType for StrKeyDict {
+    type Builder<'py> = Bound<'py, PyDict>;
+
+    fn builder<'py>(py: Python<'py>, _len: Option<usize>) -> PyResult<Self::Builder<'py>> {
+        Ok(PyDict::new(py))
+    }
+
+    fn push_item<'py>(
+        builder: &mut Self::Builder<'py>,
+        key: Bound<'py, PyAny>,
+        value: Bound<'py, PyAny>,
+    ) -> PyResult<()> {
+        if key.is_instance_of::<PyString>() {
+            builder.set_item(key, value)
+        } else {
+            builder.set_item(key.str()?, value)
+        }
+    }
+
+    fn finish<'py>(builder: Self::Builder<'py>) -> PyResult<Bound<'py, PyMapping>> {
+        Ok(builder.into_mapping())
+    }
+}
+
+/// A serde value → a Python dict whose entries `arrays` (lists of numbers in the serde form) are
+/// numpy float arrays.
+pub fn to_dict<'py, T: serde::Serialize>(
+    py: Python<'py>,
+    v: &T,
+    arrays: &[&str],
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = to_py(py, v)?.cast_into::<PyDict>()?;
+    for key in arrays {
+        if let Some(list) = d.get_item(key)? {
+            let values: Vec<f64> = list.extract()?;
+            d.set_item(key, PyArray1::from_vec(py, values))?;
+        }
+    }
+    Ok(d)
+}
 
 /// `TendonError` → `ValueError` with the library's message.
 pub fn py_err(e: TendonError) -> PyErr {
@@ -62,6 +132,30 @@ pub fn vector(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
 /// A row-major m×n buffer as a 2-D numpy float array.
 pub fn to_array2<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, PyArray2<f64>>> {
     PyArray2::from_vec2(py, rows).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+/// Rows of `width` numbers each as a k × width numpy float array (k × 0 and 0 × width too).
+pub fn stack<'py>(
+    py: Python<'py>,
+    rows: impl ExactSizeIterator<Item = impl AsRef<[f64]>>,
+    width: usize,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let k = rows.len();
+    let mut flat = Vec::with_capacity(k * width);
+    for (i, r) in rows.enumerate() {
+        let r = r.as_ref();
+        if r.len() != width {
+            return Err(PyValueError::new_err(format!(
+                "row {} has {} entries, expected {width}",
+                i + 1,
+                r.len()
+            )));
+        }
+        flat.extend_from_slice(r);
+    }
+    let arr = Array2::from_shape_vec((k, width), flat)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(arr.into_pyarray(py))
 }
 
 /// A slice as a 1-D numpy float array.

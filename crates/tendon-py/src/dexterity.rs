@@ -44,19 +44,22 @@ fn jacobians(obj: &Bound<'_, PyAny>) -> PyResult<(Vec<DMatrix<f64>>, bool)> {
 #[pyfunction]
 fn dexterity<'py>(py: Python<'py>, j: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
     let (mats, batch) = jacobians(j)?;
-    let ds = mats
-        .iter()
-        .enumerate()
-        .map(|(k, m)| {
-            local(m).map_err(|e| {
-                if batch {
-                    PyValueError::new_err(format!("J[{k}]: {e}"))
-                } else {
-                    py_err(e)
-                }
-            })
+    let ds = py
+        .detach(|| {
+            mats.iter()
+                .enumerate()
+                .map(|(k, m)| {
+                    local(m).map_err(|e| {
+                        if batch {
+                            format!("J[{k}]: {e}")
+                        } else {
+                            e.to_string()
+                        }
+                    })
+                })
+                .collect::<Result<Vec<_>, String>>()
         })
-        .collect::<PyResult<Vec<_>>>()?;
+        .map_err(PyValueError::new_err)?;
     let out = PyDict::new(py);
     if !batch {
         let d = &ds[0];
@@ -112,7 +115,9 @@ fn spherical_dexterity<'py>(
     let rows: Vec<Vec<f64>> = j.row_iter().map(|r| r.iter().copied().collect()).collect();
     out.set_item("jacobian", to_array2(py, &rows)?)?;
     if global_ {
-        let g = spherical_global(&mech, &so3_samples(samples_drawn), true).map_err(py_err)?;
+        let g = py
+            .detach(|| spherical_global(&mech, &so3_samples(samples_drawn), true))
+            .map_err(py_err)?;
         out.set_item("ud_g", g.ud_g)?;
         out.set_item("uf_g", g.uf_g)?;
         out.set_item("gud_g", g.gud_g)?;

@@ -41,15 +41,18 @@ fn distribute<'py>(
         }
         2 => {
             let rows = matrix_rows(&arr)?;
-            let forces = rows
-                .iter()
-                .enumerate()
-                .map(|(k, t)| {
-                    core_distribute(&a, t, &opts)
-                        .map(|d| d.forces)
-                        .map_err(|e| PyValueError::new_err(format!("tau[{k}]: {e}")))
+            let forces = py
+                .detach(|| {
+                    rows.iter()
+                        .enumerate()
+                        .map(|(k, t)| {
+                            core_distribute(&a, t, &opts)
+                                .map(|d| d.forces)
+                                .map_err(|e| format!("tau[{k}]: {e}"))
+                        })
+                        .collect::<Result<Vec<_>, String>>()
                 })
-                .collect::<PyResult<Vec<_>>>()?;
+                .map_err(PyValueError::new_err)?;
             if forces.is_empty() {
                 return np.call_method1("zeros", ((0, a.m()),));
             }

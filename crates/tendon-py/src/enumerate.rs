@@ -8,7 +8,9 @@ use numpy::PyArray2;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use tendon_synth::enumerate::{self, Counts, EnumerationSpec, Mode, Shard};
+use tendon_synth::enumerate::{
+    self, ClassStream, Counts, Enumeration, EnumerationSpec, Mode, Shard,
+};
 
 fn spec(n: usize, m: usize, include_infeasible: bool, shard: Shard) -> EnumerationSpec {
     EnumerationSpec {
@@ -77,10 +79,15 @@ fn run_classes(
         .collect()
 }
 
-/// Iterator over canonical structure matrices (numpy int arrays, m x n).
+/// Iterator over canonical structure matrices (numpy int arrays, m x n), computed lazily: each
+/// batch of work units runs (with the GIL released) only when the classes before it are taken.
 #[pyclass(name = "ClassIterator", module = "tendon")]
 pub struct ClassIterator {
-    items: std::vec::IntoIter<Py<PyArray2<i64>>>,
+    stream: ClassStream,
+    /// Classes yielded so far.
+    taken: u64,
+    /// Classes of the whole job, counted on the first `len()`.
+    total: Option<u64>,
 }
 
 #[pymethods]
@@ -88,11 +95,32 @@ impl ClassIterator {
     fn __iter__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
         slf
     }
-    fn __next__(&mut self) -> Option<Py<PyArray2<i64>>> {
-        self.items.next()
+    fn __next__(&mut self, py: Python<'_>) -> PyResult<Option<Py<PyArray2<i64>>>> {
+        let stream = &mut self.stream;
+        let Some(record) = py.detach(|| stream.next()) else {
+            return Ok(None);
+        };
+        self.taken += 1;
+        Ok(Some(int_array(py, &record.matrix)?.unbind()))
     }
-    fn __len__(&self) -> usize {
-        self.items.len()
+    /// The classes not yet yielded (the first call counts the job, as `count=True` does).
+    fn __len__(&mut self, py: Python<'_>) -> PyResult<usize> {
+        let total = match self.total {
+            Some(t) => t,
+            None => {
+                let spec = *self.stream.spec();
+                let c = py
+                    .detach(|| enumerate::count(&spec, &|_| {}))
+                    .map_err(py_err)?;
+                let t = if spec.include_infeasible {
+                    c.classes
+                } else {
+                    c.feasible_classes
+                };
+                *self.total.insert(t)
+            }
+        };
+        Ok((total - self.taken) as usize)
     }
 }
 
@@ -102,7 +130,8 @@ impl ClassIterator {
 /// by its canonical form: an iterator of numpy int arrays (m x n), the feasible classes only unless
 /// include_infeasible. With count=True returns the dict {"dof", "tendons", "subsets", "classes",
 /// "feasible_subsets", "feasible_classes"} instead. Jobs estimated to take more than an hour raise
-/// ValueError (too large: ... shard it) unless force=True; split them with tendon.Shard.
+/// ValueError (too large: ... shard it) unless force=True; split them with tendon.Shard. The
+/// iterator computes the classes as they are taken (the GIL released meanwhile).
 #[pyfunction(name = "enumerate")]
 #[pyo3(signature = (n, m, include_infeasible = false, count = false, force = false))]
 fn py_enumerate<'py>(
@@ -117,8 +146,14 @@ fn py_enumerate<'py>(
     if count {
         return Ok(counts_dict(py, &run_count(py, s, force)?)?.into_any());
     }
-    let items = run_classes(py, s, force)?.into_iter();
-    Ok(Bound::new(py, ClassIterator { items })?.into_any())
+    enumerate::check_size(&s, Mode::Stream, force).map_err(py_err)?;
+    let stream = Enumeration::new(s).map_err(py_err)?.into_stream();
+    let it = ClassIterator {
+        stream,
+        taken: 0,
+        total: None,
+    };
+    Ok(Bound::new(py, it)?.into_any())
 }
 
 /// Shard(n, m, index, count, include_infeasible=False)

@@ -1,6 +1,6 @@
 //! Python functions of the feasibility capability (Ludvig 5.1): `check` and `is_feasible`.
 
-use crate::convert::{py_err, structure_matrix, to_array1};
+use crate::convert::{py_err, structure_matrix, to_array1, to_py};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use tendon_core::feasibility::{self, FeasibilityReport};
@@ -67,10 +67,7 @@ impl PyFeasibilityReport {
         self.report
             .reason
             .as_ref()
-            .map(|r| {
-                let text = serde_json::to_string(r).expect("reasons serialize");
-                py.import("json")?.call_method1("loads", (text,))
-            })
+            .map(|r| to_py(py, r))
             .transpose()
     }
     /// c != 0 with A c >= 0 when infeasible (no torque with c . tau < 0 is producible), else None.
@@ -90,11 +87,8 @@ impl PyFeasibilityReport {
     }
     /// "exact_table", "exact_general" or "lp".
     #[getter]
-    fn method(&self) -> String {
-        serde_json::to_value(self.report.method)
-            .ok()
-            .and_then(|v| v.as_str().map(str::to_string))
-            .unwrap_or_default()
+    fn method(&self, py: Python<'_>) -> PyResult<String> {
+        to_py(py, &self.report.method)?.extract()
     }
     /// The report as the JSON text of `tendon check --json`.
     fn to_json(&self) -> String {
@@ -120,16 +114,17 @@ impl PyFeasibilityReport {
 /// tendons): exact for normalized matrices, LP (Lemma 3) for real entries.
 /// Bad input raises ValueError.
 #[pyfunction]
-fn check(a: &Bound<'_, PyAny>) -> PyResult<PyFeasibilityReport> {
+fn check(py: Python<'_>, a: &Bound<'_, PyAny>) -> PyResult<PyFeasibilityReport> {
     let s = structure_matrix(a)?;
-    let report = feasibility::check(&s).map_err(py_err)?;
+    let report = py.detach(|| feasibility::check(&s)).map_err(py_err)?;
     Ok(PyFeasibilityReport { report })
 }
 
 /// Whether structure matrix `a` is feasible: exact when normalized, LP otherwise.
 #[pyfunction]
-fn is_feasible(a: &Bound<'_, PyAny>) -> PyResult<bool> {
-    feasibility::is_feasible(&structure_matrix(a)?).map_err(py_err)
+fn is_feasible(py: Python<'_>, a: &Bound<'_, PyAny>) -> PyResult<bool> {
+    let s = structure_matrix(a)?;
+    py.detach(|| feasibility::is_feasible(&s)).map_err(py_err)
 }
 
 /// Registers this module's functions and classes on `m`.

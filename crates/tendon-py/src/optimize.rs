@@ -3,28 +3,21 @@
 //! `analyze_model`. Layouts, contacts, tendons and models are plain dicts with the keys of the
 //! JSON problem files (see `tendon optimize --help`).
 
-use crate::convert::{matrix_rows, py_err, to_array1, to_array2, vector};
+use crate::convert::{from_py, matrix_rows, py_err, stack, to_array1, to_dict, to_py, vector};
 use nalgebra::DMatrix;
 use numpy::{PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyString};
 use tendon_core::model::Model;
-use tendon_core::tension::problem::parse_problem;
+use tendon_core::tension::problem::{Problem, parse_problem};
 use tendon_core::tension::{
-    ContactSpec, ProblemLayout, Settings, TendonSpec, TensionOptimizer as Core, TensionSolution,
-    Weights,
+    Bases, ContactSpec, ProblemLayout, Settings, TendonSpec, TensionOptimizer as Core,
+    TensionSolution, Weights,
 };
 
-/// A Python object (dict, list, number) → a serde value via `json.dumps`.
-fn from_py<T: serde::de::DeserializeOwned>(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<T> {
-    let text: String = obj
-        .py()
-        .import("json")?
-        .call_method1("dumps", (obj,))?
-        .extract()?;
-    serde_json::from_str(&text).map_err(|e| PyValueError::new_err(format!("{what}: {e}")))
-}
+/// The keys of a [`TensionSolution`] (and of a problem report) that are numpy arrays in Python.
+const SOLUTION_ARRAYS: [&str; 5] = ["y", "solution", "tensions", "tau", "sigma"];
 
 fn basis_matrix(obj: &Bound<'_, PyAny>) -> PyResult<DMatrix<f64>> {
     let rows = matrix_rows(obj)?;
@@ -35,28 +28,31 @@ fn basis_matrix(obj: &Bound<'_, PyAny>) -> PyResult<DMatrix<f64>> {
     Ok(DMatrix::from_fn(rows.len(), e, |i, j| rows[i][j]))
 }
 
-fn solution_dict<'py>(py: Python<'py>, sol: &TensionSolution) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("status", sol.status.name())?;
-    d.set_item("y", to_array1(py, &sol.y))?;
-    d.set_item("solution", to_array1(py, &sol.fbar))?;
-    d.set_item("cost", sol.cost)?;
-    d.set_item("iterations", sol.iterations)?;
-    d.set_item("max_sigma", sol.max_sigma)?;
-    d.set_item("tensions", to_array1(py, &sol.tensions))?;
-    d.set_item("tau", to_array1(py, &sol.tau))?;
-    d.set_item("sigma", to_array1(py, &sol.sigma))?;
-    let v = PyList::empty(py);
-    for x in &sol.violations {
-        let e = PyDict::new(py);
-        e.set_item("constraint", x.constraint)?;
-        e.set_item("kind", x.which.kind.name())?;
-        e.set_item("item", x.which.item)?;
-        e.set_item("sigma", x.sigma)?;
-        v.append(e)?;
+/// The basis argument of a batch: one (s + r, e) matrix shared by every solve, or a
+/// (k, s + r, e) array of one per solve.
+fn batch_bases(basis: &Bound<'_, PyAny>, solves: usize) -> PyResult<Vec<DMatrix<f64>>> {
+    match basis.extract::<PyReadonlyArrayDyn<'_, f64>>() {
+        Ok(arr) if arr.shape().len() == 3 => {
+            let view = arr.as_array();
+            let s = arr.shape();
+            if s[0] != solves {
+                return Err(PyValueError::new_err(format!(
+                    "basis has {} matrices for {solves} particular solutions",
+                    s[0]
+                )));
+            }
+            Ok((0..s[0])
+                .map(|k| DMatrix::from_fn(s[1], s[2], |i, j| view[[k, i, j]]))
+                .collect())
+        }
+        _ => Ok(vec![basis_matrix(basis)?]),
     }
-    d.set_item("violations", v)?;
-    Ok(d)
+}
+
+/// A solution as the dict of `tendon optimize --json` (status, y, solution, cost, iterations,
+/// hessians, max_sigma, tensions, tau, sigma, violations), vectors as numpy arrays.
+fn solution_dict<'py>(py: Python<'py>, sol: &TensionSolution) -> PyResult<Bound<'py, PyDict>> {
+    to_dict(py, sol, &SOLUTION_ARRAYS)
 }
 
 /// The dynamic tension optimizer (weighted barrier (28)-(30), damped Newton (32)).
@@ -113,8 +109,9 @@ impl PyTensionOptimizer {
 
     /// Minimizes the cost for f̄ = particular + basis @ y. ``particular``: (s + r,) array;
     /// ``basis``: (s + r, e) array. With ``warm_start`` the iteration starts from the previous
-    /// solution. Returns a dict: status, y, solution (f̄), cost, iterations, max_sigma, tensions,
-    /// tau (Γ t), sigma (every constraint value), violations (list of dicts).
+    /// solution. Returns the solution as the dict of `tendon optimize --json`: status, y,
+    /// solution (f̄), cost, iterations, hessians, max_sigma, tensions, tau (Γ t), sigma (every
+    /// constraint value), violations (list of dicts); the vectors as numpy arrays.
     #[pyo3(signature = (particular, basis, warm_start=false))]
     fn solve<'py>(
         &mut self,
@@ -134,9 +131,10 @@ impl PyTensionOptimizer {
 
     /// Solves a batch: ``particulars`` is (k, s + r) (one particular solution per row, e.g.
     /// wrenches mapped by the right inverse), ``basis`` is (s + r, e) shared or (k, s + r, e) one
-    /// per row. Each solve is warm-started from the previous one when ``warm_start``. Returns a
-    /// dict of stacked arrays: status (list), y (k, e), solution (k, s + r), cost, iterations,
-    /// max_sigma (k,), tensions (k, r), tau (k, q).
+    /// per row. Each solve is warm-started from the previous one when ``warm_start`` (the batch
+    /// loop of tendon-core, run with the GIL released). Returns a dict of stacked arrays: status
+    /// (list), y (k, e), solution (k, s + r), tensions (k, r), tau (k, q), sigma (k,
+    /// constraints), cost, max_sigma, iterations, hessians (k,) and violations (a list per solve).
     #[pyo3(signature = (particulars, basis, warm_start=true))]
     fn solve_batch<'py>(
         &mut self,
@@ -146,7 +144,12 @@ impl PyTensionOptimizer {
         warm_start: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let ps = matrix_rows(particulars)?;
-        self.batch(py, ps, basis, warm_start)
+        let es = batch_bases(basis, ps.len())?;
+        let inner = &mut self.inner;
+        let sols = py
+            .detach(|| inner.solve_batch(&ps, bases(&es), warm_start))
+            .map_err(py_err)?;
+        self.stacked(py, &sols)
     }
 
     /// Solves a batch of wrenches: ``wrenches`` is (k, 6n), each mapped to its particular
@@ -163,23 +166,12 @@ impl PyTensionOptimizer {
     ) -> PyResult<Bound<'py, PyDict>> {
         let ws = matrix_rows(wrenches)?;
         let r = basis_matrix(right_inverse)?;
-        let mut ps = Vec::with_capacity(ws.len());
-        for (k, w) in ws.iter().enumerate() {
-            if w.len() != r.ncols() {
-                return Err(PyValueError::new_err(format!(
-                    "wrench {} has {} entries but right_inverse has {} columns",
-                    k + 1,
-                    w.len(),
-                    r.ncols()
-                )));
-            }
-            ps.push(
-                (0..r.nrows())
-                    .map(|i| (0..r.ncols()).map(|j| r[(i, j)] * w[j]).sum())
-                    .collect(),
-            );
-        }
-        self.batch(py, ps, basis, warm_start)
+        let es = batch_bases(basis, ws.len())?;
+        let inner = &mut self.inner;
+        let sols = py
+            .detach(|| inner.solve_wrenches(&ws, r.as_view(), bases(&es), warm_start))
+            .map_err(py_err)?;
+        self.stacked(py, &sols)
     }
 
     /// Forgets the previous solution (the next warm start is cold).
@@ -204,83 +196,53 @@ impl PyTensionOptimizer {
     }
 }
 
+/// The core's view of the bases of a batch (one shared, or one per solve).
+fn bases(es: &[DMatrix<f64>]) -> Bases<'_> {
+    if es.len() == 1 {
+        Bases::Shared(es[0].as_view())
+    } else {
+        Bases::Each(es)
+    }
+}
+
 impl PyTensionOptimizer {
-    fn batch<'py>(
-        &mut self,
+    /// The solutions of a batch stacked: status (list), y (k, e), solution (k, s + r), tensions
+    /// (k, r), tau (k, q), sigma (k, constraints), cost, max_sigma (k,), iterations, hessians
+    /// (k,, int64) and violations (a list per solve).
+    fn stacked<'py>(
+        &self,
         py: Python<'py>,
-        ps: Vec<Vec<f64>>,
-        basis: &Bound<'py, PyAny>,
-        warm_start: bool,
+        sols: &[TensionSolution],
     ) -> PyResult<Bound<'py, PyDict>> {
-        let (n, e) = (self.inner.layout().dim, self.inner.layout().free);
-        let bases: Vec<DMatrix<f64>> = match basis.extract::<PyReadonlyArrayDyn<'py, f64>>() {
-            Ok(arr) if arr.shape().len() == 3 => {
-                let view = arr.as_array();
-                let s = arr.shape();
-                if s[0] != ps.len() {
-                    return Err(PyValueError::new_err(format!(
-                        "basis has {} matrices for {} particular solutions",
-                        s[0],
-                        ps.len()
-                    )));
-                }
-                (0..s[0])
-                    .map(|k| DMatrix::from_fn(s[1], s[2], |i, j| view[[k, i, j]]))
-                    .collect()
-            }
-            _ => vec![basis_matrix(basis)?],
-        };
-        let k = ps.len();
-        let mut out: [Vec<Vec<f64>>; 5] = Default::default();
-        let (mut cost, mut iters, mut maxs, mut status) = (vec![], vec![], vec![], vec![]);
-        for (idx, p) in ps.iter().enumerate() {
-            let b = &bases[if bases.len() == 1 { 0 } else { idx }];
-            let sol = self
-                .inner
-                .solve(p, b.as_view(), warm_start && idx > 0)
-                .map_err(py_err)?;
-            out[0].push(sol.y.clone());
-            out[1].push(sol.fbar.clone());
-            out[2].push(sol.tensions.clone());
-            out[3].push(sol.tau.clone());
-            cost.push(sol.cost);
-            iters.push(sol.iterations as f64);
-            maxs.push(sol.max_sigma);
-            status.push(sol.status.name());
-        }
+        let layout = self.inner.layout();
         let d = PyDict::new(py);
-        let widths = [
-            e,
-            n,
-            self.inner.layout().tendons.len(),
-            self.inner.layout().motors(),
-        ];
-        for (key, (rows, w)) in ["y", "solution", "tensions", "tau"]
-            .into_iter()
-            .zip(out.iter().zip(widths))
-        {
-            if k == 0 || w == 0 {
-                let np = py.import("numpy")?;
-                d.set_item(key, np.call_method1("zeros", ((k, w),))?)?;
-            } else {
-                d.set_item(key, to_array2(py, rows)?)?;
-            }
-        }
+        let rows = |f: fn(&TensionSolution) -> &[f64], w: usize| stack(py, sols.iter().map(f), w);
+        d.set_item("y", rows(|s| &s.y, layout.free)?)?;
+        d.set_item("solution", rows(|s| &s.fbar, layout.dim)?)?;
+        d.set_item("tensions", rows(|s| &s.tensions, layout.tendons.len())?)?;
+        d.set_item("tau", rows(|s| &s.tau, layout.motors())?)?;
+        d.set_item("sigma", rows(|s| &s.sigma, self.inner.constraints().len())?)?;
+        let status: Vec<&str> = sols.iter().map(|s| s.status.name()).collect();
         d.set_item("status", status)?;
-        d.set_item("cost", to_array1(py, &cost))?;
-        let np = py.import("numpy")?;
-        d.set_item(
-            "iterations",
-            np.call_method1("asarray", (to_array1(py, &iters), "int64"))?,
-        )?;
-        d.set_item("max_sigma", to_array1(py, &maxs))?;
+        let col =
+            |f: fn(&TensionSolution) -> f64| to_array1(py, &sols.iter().map(f).collect::<Vec<_>>());
+        d.set_item("cost", col(|s| s.cost))?;
+        d.set_item("max_sigma", col(|s| s.max_sigma))?;
+        let ints = |f: fn(&TensionSolution) -> usize| {
+            numpy::PyArray1::from_vec(py, sols.iter().map(|s| f(s) as i64).collect())
+        };
+        d.set_item("iterations", ints(|s| s.iterations))?;
+        d.set_item("hessians", ints(|s| s.hessians))?;
+        let violations: Vec<_> = sols.iter().map(|s| &s.violations).collect();
+        d.set_item("violations", to_py(py, &violations)?)?;
         Ok(d)
     }
 }
 
 /// Solves a problem file given as a dict (or JSON text), in reduced or model form; with
-/// ``margin`` also the clarabel max-margin SOCP. Returns the report as a dict (status, y,
-/// solution, cost, iterations, max_sigma, tensions, tau, violations, residual, margin).
+/// ``margin`` also the clarabel max-margin SOCP. Returns the report of `tendon optimize --json`
+/// as a dict (status, y, solution, cost, iterations, hessians, max_sigma, tensions, tau, sigma,
+/// violations, residual, margin), the vectors as numpy arrays; the GIL is released while solving.
 #[pyfunction]
 #[pyo3(signature = (problem, margin=false))]
 fn optimize_problem<'py>(
@@ -288,23 +250,13 @@ fn optimize_problem<'py>(
     problem: &Bound<'py, PyAny>,
     margin: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let text: String = match problem.extract::<String>() {
-        Ok(s) => s,
-        Err(_) => py
-            .import("json")?
-            .call_method1("dumps", (problem,))?
-            .extract()?,
+    let parsed = match problem.cast::<PyString>() {
+        Ok(text) => parse_problem(&text.to_cow()?, "<problem>"),
+        Err(_) => Problem::from_value(from_py(problem, "<problem>")?, "<problem>"),
     };
-    let report = parse_problem(&text, "<problem>")
-        .and_then(|p| p.solve(margin))
-        .map_err(py_err)?;
-    let d = to_py(py, &report)?;
-    let np = py.import("numpy")?;
-    for key in ["y", "solution", "tensions", "tau"] {
-        let v = d.get_item(key)?;
-        d.set_item(key, np.call_method1("asarray", (v, "float64"))?)?;
-    }
-    Ok(d)
+    let problem = parsed.map_err(py_err)?;
+    let report = py.detach(|| problem.solve(margin)).map_err(py_err)?;
+    Ok(to_dict(py, &report, &SOLUTION_ARRAYS)?.into_any())
 }
 
 /// Force distribution of a model (dict with bodies, tendons, connections, motors) at the
@@ -323,7 +275,7 @@ fn analyze_model<'py>(
         Some(c) => vector(c)?,
         None => vec![0.0; 6 * model.num_bodies()],
     };
-    let dist = model.analyze(&theta).map_err(py_err)?;
+    let dist = py.detach(|| model.analyze(&theta)).map_err(py_err)?;
     let mat = |m: &DMatrix<f64>| -> PyResult<Bound<'py, PyAny>> {
         let np = py.import("numpy")?;
         let flat: Vec<f64> = m.transpose().iter().copied().collect();
@@ -342,12 +294,6 @@ fn analyze_model<'py>(
     d.set_item("tendons", to_py(py, &layout.tendons)?)?;
     d.set_item("gamma", to_py(py, &layout.gamma)?)?;
     Ok(d)
-}
-
-/// A serde value → Python objects via `json.loads`.
-fn to_py<'py, T: serde::Serialize>(py: Python<'py>, v: &T) -> PyResult<Bound<'py, PyAny>> {
-    let text = serde_json::to_string(v).map_err(|e| PyValueError::new_err(e.to_string()))?;
-    py.import("json")?.call_method1("loads", (text,))
 }
 
 /// Registers this module's functions on `m`.

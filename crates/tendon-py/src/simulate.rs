@@ -1,6 +1,6 @@
 //! Python functions of the `simulate` capability: the hand simulation of section VI.
 
-use crate::convert::{py_err, to_array1, to_array2};
+use crate::convert::{py_err, to_array1, to_array2, to_py};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tendon_sim::{self as sim, Hand, HandSpec, LogOptions, SimOptions};
@@ -49,25 +49,28 @@ fn simulate_hand<'py>(
         (None, Some(t)) => HandSpec::from_toml(&t, "<hand_toml>").map_err(py_err)?,
         (None, None) => HandSpec::default_hand(),
     };
-    let model = Hand::build(&spec).map_err(py_err)?;
-    let res = sim::simulate(
-        &model,
-        &SimOptions {
-            duration,
-            ..SimOptions::default()
-        },
-    )
-    .map_err(py_err)?;
-    if let Some(p) = out {
-        let bytes = sim::mcap_bytes(
-            &res,
-            &LogOptions {
-                viz_every: viz_every.max(1),
-            },
-        )
+    let res = py
+        .detach(|| -> tendon_core::Result<_> {
+            let model = Hand::build(&spec)?;
+            let res = sim::simulate(
+                &model,
+                &SimOptions {
+                    duration,
+                    ..SimOptions::default()
+                },
+            )?;
+            if let Some(p) = out {
+                let bytes = sim::mcap_bytes(
+                    &res,
+                    &LogOptions {
+                        viz_every: viz_every.max(1),
+                    },
+                )?;
+                tendon_core::io::write_atomic(&p, &bytes)?;
+            }
+            Ok(res)
+        })
         .map_err(py_err)?;
-        tendon_core::io::write_atomic(&p, &bytes).map_err(py_err)?;
-    }
     let r = &res.records;
     let rows = |f: &dyn Fn(&sim::run::StepRecord) -> Vec<f64>| -> Vec<Vec<f64>> {
         r.iter().map(f).collect()
@@ -133,10 +136,7 @@ fn simulate_hand<'py>(
             .map(|t| t.name.clone())
             .collect::<Vec<_>>(),
     )?;
-    let summary = serde_json::to_string(&res.summary)
-        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
-    let json = py.import("json")?;
-    d.set_item("summary", json.call_method1("loads", (summary,))?)?;
+    d.set_item("summary", to_py(py, &res.summary)?)?;
     Ok(d)
 }
 

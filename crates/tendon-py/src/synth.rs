@@ -1,6 +1,6 @@
 //! Python functions of the synthesis (Ludvig Algorithm 4): `synthesize` and `synthesize_report`.
 
-use crate::convert::{py_err, to_array1, to_array2};
+use crate::convert::{py_err, to_array1, to_array2, to_py};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
@@ -13,12 +13,8 @@ fn config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<DesignConfig> {
         return Ok(DesignConfig::bundled());
     };
     if obj.is_instance_of::<PyDict>() {
-        let text: String = obj
-            .py()
-            .import("json")?
-            .call_method1("dumps", (obj,))?
-            .extract()?;
-        return DesignConfig::from_json_str(&text, "<dict>").map_err(py_err);
+        let mut de = pythonize::Depythonizer::from_object(obj);
+        return DesignConfig::from_deserializer(&mut de, "<dict>").map_err(py_err);
     }
     if !obj.is_instance_of::<PyString>() {
         if let Ok(path) = obj.extract::<PathBuf>() {
@@ -35,21 +31,26 @@ fn config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<DesignConfig> {
     DesignConfig::from_toml_str(&text, "<string>").map_err(py_err)
 }
 
+/// Runs the synthesis (and writes the report files) with the GIL released.
 fn run_report(
+    py: Python<'_>,
     cfg_obj: Option<&Bound<'_, PyAny>>,
     out: Option<PathBuf>,
     top: Option<usize>,
 ) -> PyResult<SynthReport> {
     let cfg = config(cfg_obj)?;
     let top = top.unwrap_or(cfg.rank.top);
-    let mut r = run(&cfg, &NoProgress).map_err(py_err)?;
-    match out {
-        Some(dir) => {
-            report::write(&mut r, &dir, top).map_err(py_err)?;
+    py.detach(|| {
+        let mut r = run(&cfg, &NoProgress)?;
+        match out {
+            Some(dir) => {
+                report::write(&mut r, &dir, top)?;
+            }
+            None => report::name_schematics(&mut r, top),
         }
-        None => report::name_schematics(&mut r, top),
-    }
-    Ok(r)
+        Ok(r)
+    })
+    .map_err(py_err)
 }
 
 /// One design as a dict, its matrices as numpy arrays.
@@ -57,8 +58,7 @@ fn design_dict<'py>(
     py: Python<'py>,
     d: &tendon_synth::design::Design,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let text = serde_json::to_string(d).map_err(|e| PyValueError::new_err(e.to_string()))?;
-    let obj = py.import("json")?.call_method1("loads", (text,))?;
+    let obj = to_py(py, d)?;
     let dict = obj.cast::<PyDict>()?;
     let structure: Vec<Vec<f64>> = d
         .structure
@@ -95,7 +95,7 @@ fn synthesize<'py>(
     top: Option<usize>,
     out: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let r = run_report(config, out, top)?;
+    let r = run_report(py, config, out, top)?;
     let take = top.unwrap_or(r.designs.len());
     let items = r
         .designs
@@ -116,9 +116,8 @@ fn synthesize_report<'py>(
     top: Option<usize>,
     out: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let r = run_report(config, out, top)?;
-    let text = report::json(&r).map_err(py_err)?;
-    let obj = py.import("json")?.call_method1("loads", (text,))?;
+    let r = run_report(py, config, out, top)?;
+    let obj = to_py(py, &r)?;
     let designs = r
         .designs
         .iter()

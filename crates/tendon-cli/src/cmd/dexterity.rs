@@ -134,7 +134,7 @@ fn run_tables(args: &Args, global: Global) -> Result<(), CliError> {
             figures::crank_svg(361)?.as_bytes(),
         )?;
         let pb = bar(global, 1, "Figs. 5-6 grid");
-        let (axis, ud, uf) = figures::global_grid(args.grid, args.samples)?;
+        let figures::GlobalGrid { axis, ud, uf } = figures::global_grid(args.grid, args.samples)?;
         pb.finish_and_clear();
         let marks: Vec<(f64, f64, String)> = t
             .rows

@@ -16,7 +16,7 @@ pub struct Args {
     /// Problem file (JSON, reduced or model form; `-` reads stdin).
     pub problem: PathBuf,
     /// Print the full report as JSON on stdout (status, y, solution, cost, iterations,
-    /// max_sigma, tensions, tau, violations, residual, margin).
+    /// hessians, max_sigma, tensions, tau, sigma, violations, residual, margin).
     #[arg(long)]
     pub json: bool,
     /// Also solve the max-margin SOCP with clarabel and report its margin s*.
@@ -50,8 +50,8 @@ PROBLEM FILES
     (\"active\" = E of (23), default | \"all\" = N(Ḡ)), \"kappa\", \"weights\", \"settings\"}.
 OUTPUT (--json)
   {\"status\": converged | iteration_cap | infeasible, \"y\", \"solution\" (f̄), \"cost\",
-  \"iterations\", \"max_sigma\" (< 0 when every constraint holds), \"tensions\", \"tau\" (Γt),
-  \"violations\": [{\"constraint\", \"kind\", \"item\", \"sigma\"}], \"residual\" (model form),
+  \"iterations\", \"hessians\", \"max_sigma\" (< 0 when every constraint holds), \"tensions\",
+  \"tau\" (Γt), \"sigma\" (every constraint value), \"violations\": [{\"constraint\", \"kind\", \"item\", \"sigma\"}], \"residual\" (model form),
   \"margin\" (with --margin)}";
 
 /// Runs `tendon optimize`.
@@ -82,15 +82,19 @@ pub fn run(args: &Args, _global: Global) -> Result<(), CliError> {
     }
 }
 
-fn print_summary(r: &ProblemReport) {
+fn print_summary(report: &ProblemReport) {
+    let r = &report.solution;
     println!(
         "status {}  iterations {}  cost {:.6e}  max_sigma {:.6}",
-        r.status, r.iterations, r.cost, r.max_sigma
+        r.status.name(),
+        r.iterations,
+        r.cost,
+        r.max_sigma
     );
-    if let Some(m) = r.margin {
+    if let Some(m) = report.margin {
         println!("max-margin (clarabel) {m:.6}");
     }
-    if let Some(res) = r.residual {
+    if let Some(res) = report.residual {
         println!("residual |Ḡf̄ − F^B| {res:.3e}");
     }
     let fmt = |v: &[f64]| {

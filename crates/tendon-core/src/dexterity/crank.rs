@@ -26,13 +26,28 @@ pub fn crank_jacobian(theta: f64) -> DMatrix<f64> {
     )
 }
 
-/// `(θ, UF₁, σ)` at `count` angles evenly spaced over [−180°, 180°) (θ in degrees).
-pub fn crank_curve(count: usize) -> Result<Vec<(f64, f64, f64)>> {
+/// One point of the crank's curve (Kurtz & Hayward Fig. 2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrankPoint {
+    /// Crank angle θ (degrees).
+    pub theta_deg: f64,
+    /// Unilateral force dexterity UF₁.
+    pub uf1: f64,
+    /// The singular value σ of the 1-joint Jacobian.
+    pub sigma: f64,
+}
+
+/// The crank's UF₁ and σ at `count` angles evenly spaced over [−180°, 180°).
+pub fn crank_curve(count: usize) -> Result<Vec<CrankPoint>> {
     (0..count)
         .map(|k| {
             let deg = -180.0 + 360.0 * k as f64 / count as f64;
             let d = dexterity(&crank_jacobian(deg.to_radians()))?;
-            Ok((deg, d.uf1, d.singular_values[0]))
+            Ok(CrankPoint {
+                theta_deg: deg,
+                uf1: d.uf1,
+                sigma: d.singular_values[0],
+            })
         })
         .collect()
 }

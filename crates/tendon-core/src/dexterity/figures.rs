@@ -17,12 +17,12 @@ pub fn crank_svg(count: usize) -> Result<String> {
         series: vec![
             Series {
                 name: "UF1".into(),
-                points: curve.iter().map(|&(t, u, _)| (t, u)).collect(),
+                points: curve.iter().map(|c| (c.theta_deg, c.uf1)).collect(),
                 dashed: false,
             },
             Series {
                 name: "σ".into(),
-                points: curve.iter().map(|&(t, _, s)| (t, s)).collect(),
+                points: curve.iter().map(|c| (c.theta_deg, c.sigma)).collect(),
                 dashed: true,
             },
         ],
@@ -33,9 +33,19 @@ pub fn crank_svg(count: usize) -> Result<String> {
 /// Values over a square grid, one row per l_p.
 pub type Grid = Vec<Vec<f64>>;
 
-/// `UD_g` and `UF_g` on a `grid`×`grid` log grid of (l_b, l_p) in [0.1, 10], `drawn` rotations;
-/// returns the axis and the two grids.
-pub fn global_grid(grid: usize, drawn: usize) -> Result<(Vec<f64>, Grid, Grid)> {
+/// `UD_g` and `UF_g` of the spherical mechanism over a log grid of (l_b, l_p) (Figs. 5, 6).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GlobalGrid {
+    /// The grid values of l_b (columns) and of l_p (rows), dimensionless link ratios.
+    pub axis: Vec<f64>,
+    /// `UD_g`, one row per l_p.
+    pub ud: Grid,
+    /// `UF_g`, one row per l_p.
+    pub uf: Grid,
+}
+
+/// `UD_g` and `UF_g` on a `grid`×`grid` log grid of (l_b, l_p) in [0.1, 10], `drawn` rotations.
+pub fn global_grid(grid: usize, drawn: usize) -> Result<GlobalGrid> {
     let rotations = so3_samples(drawn);
     let axis: Vec<f64> = (0..grid)
         .map(|k| 10f64.powf(-1.0 + 2.0 * k as f64 / (grid - 1).max(1) as f64))
@@ -49,7 +59,7 @@ pub fn global_grid(grid: usize, drawn: usize) -> Result<(Vec<f64>, Grid, Grid)> 
             uf[iy][ix] = g.uf_g;
         }
     }
-    Ok((axis, ud, uf))
+    Ok(GlobalGrid { axis, ud, uf })
 }
 
 /// Figs. 5 and 6 as SVG heat maps, with the designs `marks` (l_b, l_p, label) circled.

@@ -51,7 +51,7 @@ impl ConnectionKind {
     }
 
     /// Local positions (into this connection's c components) of the constrained force and torsion
-    /// components in the layout of [`crate::tension::ContactSpec::index`]: `[z]`, `[x, y, z]` or
+    /// components in the layout of [`crate::layout::ContactSpec::index`]: `[z]`, `[x, y, z]` or
     /// `[x, y, z, m_z]`; `None` for a bilateral hinge.
     pub fn limited_components(self) -> Option<&'static [usize]> {
         match self {

@@ -11,8 +11,8 @@ use super::linalg::{column_basis, null_space, pinv_psd, rank};
 use super::rigid::{Body, wrench_transform};
 use super::tendon::{Tendon, selection_matrix, tendon_matrix};
 use crate::error::{Result, TendonError};
-use crate::tension::{ContactSpec, ProblemLayout, TendonSpec};
-use nalgebra::{DMatrix, DVector, Isometry3};
+use crate::layout::{ContactSpec, ProblemLayout, TendonSpec};
+use nalgebra::{DMatrix, DMatrixView, DVector, Isometry3};
 use serde::{Deserialize, Serialize};
 
 /// Bodies, tendons, connections and the number of motors q.
@@ -57,18 +57,7 @@ impl ForceDistribution {
     /// (f, m) in its barycentric frame), the wrench contacts and tendons must exert, e.g. the
     /// left side of (17) or minus the external load in statics.
     pub fn particular_into(&self, wrench: &[f64], out: &mut [f64]) -> Result<()> {
-        let (n, m) = self.right_inverse.shape();
-        if wrench.len() != m || out.len() != n {
-            return Err(TendonError::Dimension {
-                what: "wrench F^B / output f̄_p".into(),
-                expected: m,
-                found: wrench.len(),
-            });
-        }
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = (0..m).map(|j| self.right_inverse[(i, j)] * wrench[j]).sum();
-        }
-        Ok(())
+        particular_into(self.right_inverse.as_view(), wrench, out)
     }
 
     /// f̄_p = Ḡ_K̄^R F^B (21).
@@ -84,6 +73,35 @@ impl ForceDistribution {
         let r = &self.gbar * f - DVector::from_column_slice(wrench);
         r.amax()
     }
+}
+
+/// f̄_p = Ḡ_K̄^R F^B (21) for a right inverse given by itself ((s + r) × 6n), written into `out`
+/// (s + r) without allocation; [`ForceDistribution::particular_into`] with only Ḡ_K̄^R at hand
+/// (e.g. a right inverse computed once and sent to a controller).
+pub fn particular_into(
+    right_inverse: DMatrixView<'_, f64>,
+    wrench: &[f64],
+    out: &mut [f64],
+) -> Result<()> {
+    let (n, m) = right_inverse.shape();
+    if wrench.len() != m {
+        return Err(TendonError::Dimension {
+            what: "entries of the wrench F^B (columns of Ḡ_K̄^R)".into(),
+            expected: m,
+            found: wrench.len(),
+        });
+    }
+    if out.len() != n {
+        return Err(TendonError::Dimension {
+            what: "entries of the output f̄_p (rows of Ḡ_K̄^R)".into(),
+            expected: n,
+            found: out.len(),
+        });
+    }
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = (0..m).map(|j| right_inverse[(i, j)] * wrench[j]).sum();
+    }
+    Ok(())
 }
 
 impl Model {

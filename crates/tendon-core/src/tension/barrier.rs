@@ -37,11 +37,6 @@ impl Barrier {
         self.kappa
     }
 
-    /// The coefficients (a, b, c) of the exterior branch of (28).
-    pub fn coefficients(&self) -> (f64, f64, f64) {
-        (self.a, self.b, self.c)
-    }
-
     /// V(σ).
     #[inline]
     pub fn value(&self, sigma: f64) -> f64 {

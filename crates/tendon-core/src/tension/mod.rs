@@ -24,15 +24,21 @@
 //! See [`problem`] for the two JSON schemas (reduced form and model form).
 
 pub mod barrier;
+pub mod batch;
 mod constraints;
-pub mod layout;
 pub mod margin;
 pub mod optimizer;
 pub mod problem;
 pub mod synthetic;
 
+/// The problem layout (contacts, tendons, limits, weights) lives in [`crate::layout`], which
+/// [`crate::model`] builds too; it is re-exported here under its old path `tension::layout`.
+pub use crate::layout;
+pub use crate::layout::{
+    ConstraintKind, ConstraintRef, ContactSpec, ProblemLayout, TendonSpec, Weights,
+};
 pub use barrier::Barrier;
-pub use layout::{ConstraintKind, ConstraintRef, ContactSpec, ProblemLayout, TendonSpec, Weights};
+pub use batch::Bases;
 pub use margin::{MarginResult, max_margin};
 pub use optimizer::{
     Settings, Status, TensionOptimizer, TensionSolution, Violation, WarmStartMode,

@@ -109,7 +109,11 @@ pub struct Violation {
 }
 
 /// The result of a solve; every vector is preallocated by [`TensionOptimizer::new`].
-#[derive(Debug, Clone, PartialEq)]
+///
+/// The one shape of a tension solution: the CLI's JSON (`tendon optimize --json`), the problem
+/// report ([`super::problem::ProblemReport`] flattens it) and the Python dicts are this type
+/// serialized, with f̄ under the key `solution`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TensionSolution {
     /// Status.
     pub status: Status,
@@ -125,7 +129,9 @@ pub struct TensionSolution {
     pub max_sigma: f64,
     /// The free parameters y (length e).
     pub y: Vec<f64>,
-    /// f̄ = f̄_p + E y = [f; t] (35), length s + r (forces N, moments N·m, tensions N).
+    /// f̄ = f̄_p + E y = [f; t] (35), length s + r (forces N, moments N·m, tensions N); the key
+    /// `solution` in JSON.
+    #[serde(rename = "solution")]
     pub fbar: Vec<f64>,
     /// Tendon tensions t, in the layout's tendon order (N).
     pub tensions: Vec<f64>,

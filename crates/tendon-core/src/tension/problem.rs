@@ -48,12 +48,14 @@
 //!
 //! ## Report
 //! `{"status": "converged" | "iteration_cap" | "infeasible", "y", "solution" (f̄), "cost",
-//! "iterations", "max_sigma", "tensions", "tau", "violations": [{"constraint", "kind", "item",
-//! "sigma"}], "residual" (model form: ‖Ḡ f̄ − F^B‖_∞), "margin" (when requested)}`.
+//! "iterations", "hessians", "max_sigma", "tensions", "tau", "sigma" (every constraint value),
+//! "violations": [{"constraint", "kind", "item", "sigma"}], "residual" (model form:
+//! ‖Ḡ f̄ − F^B‖_∞), "margin" (when requested)}`: a [`TensionSolution`] with `residual` and
+//! `margin` ([`ProblemReport`]).
 
 use super::layout::{ContactSpec, ProblemLayout, TendonSpec, Weights};
 use super::margin::max_margin;
-use super::optimizer::{Settings, TensionOptimizer, Violation};
+use super::optimizer::{Settings, TensionOptimizer, TensionSolution};
 use crate::error::{Result, TendonError};
 use crate::model::Model;
 use nalgebra::DMatrix;
@@ -134,67 +136,67 @@ pub enum Problem {
     Model(Box<ModelProblem>),
 }
 
-/// The solution of a problem file.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// The solution of a problem file: the optimizer's [`TensionSolution`] (its keys at the top
+/// level of the JSON) and what only a problem file knows.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ProblemReport {
-    /// `converged`, `iteration_cap` or `infeasible`.
-    pub status: String,
-    /// y (e).
-    pub y: Vec<f64>,
-    /// f̄ = f̄_p + E y (s + r).
-    pub solution: Vec<f64>,
-    /// V(y) of (30).
-    pub cost: f64,
-    /// Newton steps.
-    pub iterations: usize,
-    /// Largest σ/ν (negative when every constraint holds).
-    pub max_sigma: f64,
-    /// Tendon tensions t (layout order).
-    pub tensions: Vec<f64>,
-    /// τ = Γ t (36).
-    pub tau: Vec<f64>,
-    /// Violated constraints.
-    pub violations: Vec<Violation>,
-    /// Model form: ‖Ḡ f̄ − F^B‖_∞.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// status, y, solution (f̄), cost, iterations, hessians, max_sigma, tensions, tau, sigma,
+    /// violations.
+    #[serde(flatten)]
+    pub solution: TensionSolution,
+    /// Model form: ‖Ḡ f̄ − F^B‖_∞ (N, N·m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub residual: Option<f64>,
-    /// Max-margin s* of the SOCP (clarabel), when requested.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// Max-margin s* of the SOCP (clarabel), when requested (N).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub margin: Option<f64>,
 }
 
 /// Parses a problem file; `source_name` names it in messages.
 pub fn parse_problem(text: &str, source_name: &str) -> Result<Problem> {
-    let parse_err = |e: serde_json::Error| TendonError::Parse {
+    let value: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| parse_error(source_name, &e))?;
+    Problem::from_value(value, source_name)
+}
+
+fn parse_error(source_name: &str, e: &serde_json::Error) -> TendonError {
+    TendonError::Parse {
         source_name: source_name.to_string(),
         line: e.line(),
         message: e.to_string(),
-    };
-    let value: serde_json::Value = serde_json::from_str(text).map_err(parse_err)?;
-    let obj = value.as_object().ok_or_else(|| TendonError::Parse {
-        source_name: source_name.to_string(),
-        line: 0,
-        message: "a problem file is a JSON object".into(),
-    })?;
-    match (obj.contains_key("model"), obj.contains_key("particular")) {
-        (true, false) => Ok(Problem::Model(Box::new(
-            serde_json::from_value(value).map_err(parse_err)?,
-        ))),
-        (false, true) => Ok(Problem::Reduced(Box::new(
-            serde_json::from_value(value).map_err(parse_err)?,
-        ))),
-        (true, true) => Err(TendonError::Parse {
+    }
+}
+
+impl Problem {
+    /// A problem from its JSON value (e.g. a Python dict converted by pythonize): the model form
+    /// when it has `"model"`, the reduced form when it has `"particular"`.
+    pub fn from_value(value: serde_json::Value, source_name: &str) -> Result<Problem> {
+        let parse_err = |e: serde_json::Error| parse_error(source_name, &e);
+        let obj = value.as_object().ok_or_else(|| TendonError::Parse {
             source_name: source_name.to_string(),
             line: 0,
-            message:
-                "give either \"model\" (model form) or \"particular\" (reduced form), not both"
-                    .into(),
-        }),
-        (false, false) => Err(TendonError::Parse {
-            source_name: source_name.to_string(),
-            line: 0,
-            message: "missing \"particular\" (reduced form) or \"model\" (model form)".into(),
-        }),
+            message: "a problem file is a JSON object".into(),
+        })?;
+        match (obj.contains_key("model"), obj.contains_key("particular")) {
+            (true, false) => Ok(Problem::Model(Box::new(
+                serde_json::from_value(value).map_err(parse_err)?,
+            ))),
+            (false, true) => Ok(Problem::Reduced(Box::new(
+                serde_json::from_value(value).map_err(parse_err)?,
+            ))),
+            (true, true) => Err(TendonError::Parse {
+                source_name: source_name.to_string(),
+                line: 0,
+                message:
+                    "give either \"model\" (model form) or \"particular\" (reduced form), not both"
+                        .into(),
+            }),
+            (false, false) => Err(TendonError::Parse {
+                source_name: source_name.to_string(),
+                line: 0,
+                message: "missing \"particular\" (reduced form) or \"model\" (model form)".into(),
+            }),
+        }
     }
 }
 
@@ -230,18 +232,31 @@ fn check_len(what: &str, v: &[f64], n: usize) -> Result<()> {
     Ok(())
 }
 
+/// A problem in the optimizer's terms: what [`Problem::reduce`] returns.
+struct Reduction {
+    /// Dimensions, constraints, κ and weights.
+    layout: ProblemLayout,
+    /// f̄_p (s + r).
+    particular: Vec<f64>,
+    /// E ((s + r) × e).
+    basis: DMatrix<f64>,
+    /// Optimizer settings.
+    settings: Settings,
+    /// Model form: Ḡ and the wrench F^B, for the residual ‖Ḡ f̄ − F^B‖_∞.
+    balance: Option<Balance>,
+}
+
+/// The equilibrium Ḡ f̄ = F^B (16) a model-form solution must satisfy.
+struct Balance {
+    /// Ḡ (6n × (s + r)).
+    gbar: DMatrix<f64>,
+    /// F^B (6n).
+    wrench: Vec<f64>,
+}
+
 impl Problem {
     /// The layout, f̄_p, E, settings and (model form) the wrench and Ḡ for the residual.
-    #[allow(clippy::type_complexity)]
-    fn reduce(
-        &self,
-    ) -> Result<(
-        ProblemLayout,
-        Vec<f64>,
-        DMatrix<f64>,
-        Settings,
-        Option<(DMatrix<f64>, Vec<f64>)>,
-    )> {
+    fn reduce(&self) -> Result<Reduction> {
         match self {
             Problem::Reduced(p) => {
                 let n = p.particular.len();
@@ -255,7 +270,13 @@ impl Problem {
                 );
                 layout.weights = p.weights;
                 layout.gamma = p.gamma.clone();
-                Ok((layout, p.particular.clone(), basis, p.settings, None))
+                Ok(Reduction {
+                    layout,
+                    particular: p.particular.clone(),
+                    basis,
+                    settings: p.settings,
+                    balance: None,
+                })
             }
             Problem::Model(p) => {
                 let n6 = 6 * p.model.num_bodies();
@@ -287,14 +308,29 @@ impl Problem {
                         dist.rank
                     )));
                 }
-                Ok((layout, fp, basis, p.settings, Some((dist.gbar, wrench))))
+                Ok(Reduction {
+                    layout,
+                    particular: fp,
+                    basis,
+                    settings: p.settings,
+                    balance: Some(Balance {
+                        gbar: dist.gbar,
+                        wrench,
+                    }),
+                })
             }
         }
     }
 
     /// The reduced form of this problem (for a model: f̄_p and E at its configuration).
     pub fn to_reduced(&self) -> Result<ReducedProblem> {
-        let (layout, particular, basis, settings, _) = self.reduce()?;
+        let Reduction {
+            layout,
+            particular,
+            basis,
+            settings,
+            ..
+        } = self.reduce()?;
         Ok(ReducedProblem {
             particular,
             basis: (0..basis.nrows())
@@ -311,28 +347,26 @@ impl Problem {
 
     /// Solves the problem; with `margin` also the max-margin SOCP (clarabel).
     pub fn solve(&self, margin: bool) -> Result<ProblemReport> {
-        let (layout, fp, basis, settings, balance) = self.reduce()?;
+        let Reduction {
+            layout,
+            particular,
+            basis,
+            settings,
+            balance,
+        } = self.reduce()?;
         let mut opt = TensionOptimizer::new(&layout, settings)?;
-        let sol = opt.solve(&fp, basis.as_view(), false)?;
-        let residual = balance.map(|(gbar, wrench)| {
+        let sol = opt.solve(&particular, basis.as_view(), false)?;
+        let residual = balance.map(|Balance { gbar, wrench }| {
             let f = nalgebra::DVector::from_column_slice(&sol.fbar);
             (gbar * f - nalgebra::DVector::from_vec(wrench)).amax()
         });
         let margin = if margin {
-            Some(max_margin(&layout, &fp, basis.as_view())?.margin)
+            Some(max_margin(&layout, &particular, basis.as_view())?.margin)
         } else {
             None
         };
         Ok(ProblemReport {
-            status: sol.status.name().to_string(),
-            y: sol.y.clone(),
-            solution: sol.fbar.clone(),
-            cost: sol.cost,
-            iterations: sol.iterations,
-            max_sigma: sol.max_sigma,
-            tensions: sol.tensions.clone(),
-            tau: sol.tau.clone(),
-            violations: sol.violations.clone(),
+            solution: sol.clone(),
             residual,
             margin,
         })

@@ -35,11 +35,14 @@ def is_isomorphic(a: ArrayLike, b: ArrayLike) -> bool:
 # --- enumeration (Ludvig Algorithm 4, steps 1-3) ---
 
 class ClassIterator(Iterator[npt.NDArray[np.int64]]):
-    """Iterator over canonical structure matrices (m x n int arrays)."""
+    """Iterator over canonical structure matrices (m x n int arrays), computed lazily: each batch
+    of work units runs (GIL released) only when the classes before it have been taken."""
 
     def __iter__(self) -> "ClassIterator": ...
     def __next__(self) -> npt.NDArray[np.int64]: ...
-    def __len__(self) -> int: ...
+    def __len__(self) -> int:
+        """Classes not yet yielded (the first call counts the whole job, as count=True does)."""
+        ...
 
 def enumerate(
     n: int, m: int, include_infeasible: bool = False, count: bool = False, force: bool = False
@@ -179,12 +182,17 @@ class TensionOptimizer:
     def solve(
         self, particular: VectorLike, basis: ArrayLike, warm_start: bool = False
     ) -> Dict[str, Any]:
-        """status, y, solution (f̄), cost, iterations, max_sigma, tensions, tau, sigma, violations."""
+        """The solution as the dict of ``tendon optimize --json``: status, y, solution (f̄), cost,
+        iterations, hessians, max_sigma, tensions, tau, sigma, violations (numpy arrays for the
+        vectors)."""
         ...
     def solve_batch(
         self, particulars: ArrayLike, basis: npt.NDArray[Any], warm_start: bool = True
     ) -> Dict[str, Any]:
-        """Stacked results for (k, s + r) particular solutions; basis (s + r, e) or (k, s + r, e)."""
+        """Stacked results for (k, s + r) particular solutions; basis (s + r, e) or (k, s + r, e).
+        Keys: status (list), y (k, e), solution (k, s + r), tensions (k, r), tau (k, q), sigma
+        (k, constraints), cost, max_sigma, iterations, hessians (k,), violations (list per solve).
+        Solve k > 0 is warm-started from solve k - 1; the GIL is released meanwhile."""
         ...
     def solve_wrenches(
         self,
@@ -193,7 +201,8 @@ class TensionOptimizer:
         basis: npt.NDArray[Any],
         warm_start: bool = True,
     ) -> Dict[str, Any]:
-        """Like solve_batch for (k, 6n) wrenches mapped by the right inverse (21)."""
+        """Like solve_batch for (k, 6n) wrenches, each mapped to f̄_p = Ḡ_K̄^R F^B by the right
+        inverse (21), (s + r, 6n)."""
         ...
     def reset(self) -> None: ...
     @property
@@ -204,7 +213,8 @@ class TensionOptimizer:
 def optimize_problem(
     problem: Union[Dict[str, Any], str], margin: bool = False
 ) -> Dict[str, Any]:
-    """Solve a problem file (reduced or model form) given as a dict or JSON text."""
+    """Solve a problem file (reduced or model form) given as a dict or JSON text: the report of
+    ``tendon optimize --json`` (the solve keys plus residual and margin), vectors as numpy arrays."""
     ...
 
 def analyze_model(

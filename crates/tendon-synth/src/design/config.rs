@@ -325,6 +325,31 @@ impl DesignConfig {
         };
         let value: toml::Value =
             serde_json::from_str(text).map_err(|e| parse(format!("invalid JSON: {e}")))?;
+        Self::from_table(value, source_name)
+    }
+
+    /// Parses and validates a configuration read by any serde deserializer (e.g. a Python dict
+    /// through pythonize): as [`DesignConfig::from_json_str`], errors name the key as for TOML.
+    pub fn from_deserializer<'de, D: serde::Deserializer<'de>>(
+        deserializer: D,
+        source_name: &str,
+    ) -> Result<Self> {
+        let value = toml::Value::deserialize(deserializer).map_err(|e| TendonError::Parse {
+            source_name: source_name.into(),
+            line: 0,
+            message: e.to_string(),
+        })?;
+        Self::from_table(value, source_name)
+    }
+
+    /// A table of the configuration's keys, converted to TOML text and parsed as a TOML file (so
+    /// that errors name the key).
+    fn from_table(value: toml::Value, source_name: &str) -> Result<Self> {
+        let parse = |message: String| TendonError::Parse {
+            source_name: source_name.into(),
+            line: 0,
+            message,
+        };
         if !value.is_table() {
             return Err(parse("the configuration must be a table (dict)".into()));
         }

@@ -284,15 +284,37 @@ impl Enumeration {
         progress: &(dyn Fn(u64) + Sync),
     ) {
         for batch in self.tasks.chunks(BATCH) {
-            let results: Vec<Vec<ClassRecord>> = batch
-                .par_iter()
-                .map(|(t, prefix)| {
-                    let r = self.records_of(*t, prefix);
-                    progress(1);
-                    r
-                })
-                .collect();
-            results.into_iter().flatten().for_each(&mut visitor);
+            self.run_batch(batch, progress)
+                .into_iter()
+                .for_each(&mut visitor);
+        }
+    }
+
+    /// The classes of a batch of work units (run in parallel), in work-unit order.
+    fn run_batch(
+        &self,
+        batch: &[(usize, Vec<u16>)],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Vec<ClassRecord> {
+        let results: Vec<Vec<ClassRecord>> = batch
+            .par_iter()
+            .map(|(t, prefix)| {
+                let r = self.records_of(*t, prefix);
+                progress(1);
+                r
+            })
+            .collect();
+        results.into_iter().flatten().collect()
+    }
+
+    /// This shard's classes as an iterator that computes them on demand, one batch of work
+    /// units at a time: the order of [`Enumeration::for_each_class`], memory bounded by one
+    /// batch, and nothing computed past what the caller takes.
+    pub fn into_stream(self) -> ClassStream {
+        ClassStream {
+            job: self,
+            next_task: 0,
+            buffer: Vec::new().into_iter(),
         }
     }
 
@@ -323,6 +345,47 @@ impl Enumeration {
             tendons: self.spec.tendons,
             shard: (self.spec.shard != Shard::WHOLE).then_some(self.spec.shard),
             ..counts
+        }
+    }
+}
+
+/// The classes of a job, computed lazily (see [`Enumeration::into_stream`]).
+pub struct ClassStream {
+    job: Enumeration,
+    /// First work unit not yet run.
+    next_task: usize,
+    /// Classes of the last batch not yet taken.
+    buffer: std::vec::IntoIter<ClassRecord>,
+}
+
+impl ClassStream {
+    /// The job.
+    pub fn spec(&self) -> &EnumerationSpec {
+        &self.job.spec
+    }
+
+    /// Work units run so far (of [`Enumeration::tasks`]).
+    pub fn units_done(&self) -> usize {
+        self.next_task
+    }
+}
+
+impl Iterator for ClassStream {
+    type Item = ClassRecord;
+
+    fn next(&mut self) -> Option<ClassRecord> {
+        loop {
+            if let Some(r) = self.buffer.next() {
+                return Some(r);
+            }
+            let tasks = &self.job.tasks;
+            if self.next_task >= tasks.len() {
+                return None;
+            }
+            let end = (self.next_task + BATCH).min(tasks.len());
+            let batch = self.job.run_batch(&tasks[self.next_task..end], &|_| {});
+            self.next_task = end;
+            self.buffer = batch.into_iter();
         }
     }
 }

@@ -2,6 +2,10 @@
 //! forces with which limits (25) and Table I, which are tendon tensions with which bounds (26) and
 //! Table II, the margin κ and the weights of (30). A layout fixes the dimensions: the optimizer
 //! built from it accepts any particular solution f̄_p (length s + r) and basis E ((s + r) × e).
+//!
+//! The layout stands between [`crate::model`] (which builds one from a model with
+//! `Model::layout`) and [`crate::tension`] (whose optimizer is built for one), so that neither
+//! module needs the other's types: the module graph stays acyclic.
 
 use crate::error::{Result, TendonError};
 use serde::{Deserialize, Serialize};
