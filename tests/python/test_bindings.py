@@ -33,6 +33,7 @@ def finger():
 def test_no_call_goes_through_json(monkeypatch):
     problem, _ = finger()
     model = json.loads((PROBLEMS / "finger_model.json").read_text())
+    box = json.loads((PROBLEMS / "box_model.json").read_text())
 
     def refuse(*args, **kwargs):
         raise AssertionError("a JSON round trip")
@@ -52,7 +53,6 @@ def test_no_call_goes_through_json(monkeypatch):
     assert opt.solve(problem["particular"], problem["basis"])["status"] == "converged"
     assert tendon.optimize_problem(problem)["status"] == "converged"
     assert tendon.optimize_problem(model)["residual"] < 1e-9
-    box = json.loads((PROBLEMS / "box_model.json").read_text())
     contacts = tendon.analyze_model(box["model"])["contacts"]
     assert contacts and all(isinstance(c["index"], list) for c in contacts)
     r = tendon.check([[1, 1], [-1, 1], [0, -1]])
@@ -73,7 +73,7 @@ def test_no_call_goes_through_json(monkeypatch):
     assert designs[0]["rank"] == 1
     report = tendon.synthesize_report(cfg)
     assert report["designs"][0]["id"] == designs[0]["id"]
-    assert all(isinstance(k, str) for f in report["filters"].values() for k in f["passed_by_tendons"])
+    assert all(isinstance(k, str) for f in report["filters"] for k in f["passed_by_tendons"])
     assert tendon.simulate_hand(duration=0.002)["summary"]["control_steps"] >= 1
 
 
