@@ -91,8 +91,9 @@ fn targets(code: &str, climbs: usize) -> BTreeSet<String> {
         while let Some(k) = code[from..].find(prefix.as_str()) {
             let at = from + k;
             from = at + prefix.len();
-            // `super::super::x` also contains `super::x`: only count a full climb.
-            let before = code[..at].trim_end_matches(char::is_whitespace);
+            // `super::super::x` also contains `super::x`: only count a full climb; and
+            // `mycrate::x` is not `crate::x`.
+            let before = &code[..at];
             if prefix.starts_with("super") && before.ends_with("super::") {
                 continue;
             }
