@@ -66,4 +66,4 @@ def open_default():
     import pathlib
 
     root = pathlib.Path(__file__).resolve().parents[2]
-    return (root / "crates/tendon-core/src/sim/hand.toml").read_text()
+    return (root / "crates/tendon-sim/src/hand.toml").read_text()
