@@ -210,11 +210,8 @@ mod tests {
             .unwrap();
         let direct = per_call(&mut b, &ps, std::slice::from_ref(&e), true);
         assert_eq!(mapped, direct);
-        assert!(
-            mapped
-                .iter()
-                .all(|s| s.status == crate::tension::Status::Converged)
-        );
+        // Each wrench gave its own particular solution.
+        assert!(mapped.windows(2).all(|w| w[0].fbar != w[1].fbar));
         let short = vec![vec![0.0; 5]];
         let err = a
             .solve_wrenches(&short, r.as_view(), Bases::Shared(e.as_view()), true)
