@@ -18,6 +18,7 @@ pub mod inverse;
 pub mod io;
 pub mod kernels;
 pub mod layout;
+pub mod linalg;
 pub mod matrix;
 pub mod model;
 pub mod number;
