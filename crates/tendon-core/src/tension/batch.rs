@@ -218,7 +218,7 @@ mod tests {
             .unwrap_err();
         assert_eq!(
             err.to_string(),
-            "wrench 1 has 5 entries but right_inverse has 7 columns"
+            "invalid argument: wrench 1 has 5 entries but right_inverse has 7 columns"
         );
     }
 }
