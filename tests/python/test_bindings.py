@@ -74,6 +74,9 @@ def test_no_call_goes_through_json(monkeypatch):
     report = tendon.synthesize_report(cfg)
     assert report["designs"][0]["id"] == designs[0]["id"]
     assert all(isinstance(k, str) for f in report["filters"] for k in f["passed_by_tendons"])
+    # The report dict (numpy arrays inside) goes back in without JSON text.
+    xml = tendon.export_mjcf(report, report["designs"][0]["id"], fixed=True)
+    assert xml.count("<fixed ") == len(report["designs"][0]["matrix"])
     assert tendon.simulate_hand(duration=0.002)["summary"]["control_steps"] >= 1
 
 

@@ -6,14 +6,51 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyMapping, PyString};
+use pyo3::types::{PyDict, PyList, PyMapping, PyString, PyTuple};
 use pythonize::{PythonizeMappingType, PythonizeTypes, PythonizeUnnamedMappingAdapter};
 use tendon_core::{StructureMatrix, TendonError};
 
 /// A Python value (dict, list, number, str, None) → a serde type; errors become `ValueError`
 /// naming `what` (e.g. `contacts: missing field `f_min``).
 pub fn from_py<T: serde::de::DeserializeOwned>(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<T> {
-    pythonize::depythonize(obj).map_err(|e| PyValueError::new_err(format!("{what}: {e}")))
+    pythonize::depythonize(&plain(obj)?).map_err(|e| PyValueError::new_err(format!("{what}: {e}")))
+}
+
+/// `obj` with every numpy array and numpy scalar inside dicts, lists and tuples replaced by the
+/// Python lists and numbers of `tolist()` / `item()` (pythonize reads sequences, and a numpy
+/// array is not one), so that a dict returned by this package can be passed back in.
+pub fn plain<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let np = obj.py().import("numpy")?;
+    plain_with(obj, &np.getattr("ndarray")?, &np.getattr("generic")?)
+}
+
+fn plain_with<'py>(
+    obj: &Bound<'py, PyAny>,
+    ndarray: &Bound<'py, PyAny>,
+    generic: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let py = obj.py();
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let out = PyDict::new(py);
+        for (k, v) in d.iter() {
+            out.set_item(k, plain_with(&v, ndarray, generic)?)?;
+        }
+        return Ok(out.into_any());
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let items = obj
+            .try_iter()?
+            .map(|v| plain_with(&v?, ndarray, generic))
+            .collect::<PyResult<Vec<_>>>()?;
+        return Ok(PyList::new(py, items)?.into_any());
+    }
+    if obj.is_instance(ndarray)? {
+        return obj.call_method0("tolist");
+    }
+    if obj.is_instance(generic)? {
+        return obj.call_method0("item");
+    }
+    Ok(obj.clone())
 }
 
 /// A serde value → Python objects (structs and maps as dicts, sequences as lists), shaped like

@@ -1,6 +1,6 @@
 //! Python functions of the synthesis (Ludvig Algorithm 4): `synthesize` and `synthesize_report`.
 
-use crate::convert::{py_err, to_array1, to_array2, to_py};
+use crate::convert::{plain, py_err, to_array1, to_array2, to_py};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
@@ -14,7 +14,8 @@ fn config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<DesignConfig> {
         return Ok(DesignConfig::bundled());
     };
     if obj.is_instance_of::<PyDict>() {
-        let mut de = pythonize::Depythonizer::from_object(obj);
+        let plain = plain(obj)?;
+        let mut de = pythonize::Depythonizer::from_object(&plain);
         return DesignConfig::from_deserializer(&mut de, "<dict>").map_err(py_err);
     }
     if !obj.is_instance_of::<PyString>() {
@@ -142,23 +143,14 @@ fn export_mjcf(
     out: Option<PathBuf>,
     fixed: bool,
 ) -> PyResult<String> {
-    let (text, source) = if report.is_instance_of::<PyDict>() {
-        let default = report
-            .py()
-            .import("operator")?
-            .call_method1("methodcaller", ("tolist",))?;
-        let kwargs = PyDict::new(report.py());
-        kwargs.set_item("default", default)?;
-        let text: String = report
-            .py()
-            .import("json")?
-            .call_method("dumps", (report,), Some(&kwargs))?
-            .extract()?;
-        (text, "<dict>".to_string())
+    let d = if report.is_instance_of::<PyDict>() {
+        let plain = plain(report)?;
+        let mut de = pythonize::Depythonizer::from_object(&plain);
+        MjcfDesign::from_report_deserializer(&mut de, "<dict>", design).map_err(py_err)?
     } else if let Ok(s) = report.extract::<String>()
         && s.trim_start().starts_with('{')
     {
-        (s, "<string>".to_string())
+        MjcfDesign::from_report(&s, "<string>", design).map_err(py_err)?
     } else {
         let path: PathBuf = report.extract().map_err(|_| {
             PyValueError::new_err("report must be a path, JSON text or a dict of synthesize_report")
@@ -166,9 +158,8 @@ fn export_mjcf(
         let name = path.display().to_string();
         let text = std::fs::read_to_string(&path)
             .map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?;
-        (text, name)
+        MjcfDesign::from_report(&text, &name, design).map_err(py_err)?
     };
-    let d = MjcfDesign::from_report(&text, &source, design).map_err(py_err)?;
     let kind = if fixed {
         TendonKind::Fixed
     } else {

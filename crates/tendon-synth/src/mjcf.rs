@@ -161,13 +161,34 @@ impl MjcfDesign {
 
     /// Design `id` of a synthesis report (`report.json` text; `source_name` names it in errors).
     pub fn from_report(text: &str, source_name: &str, id: &str) -> Result<Self> {
-        let parse = |message: String| TendonError::Parse {
-            source_name: source_name.into(),
-            line: 0,
-            message,
-        };
-        let report: ReportDoc = serde_json::from_str(text)
-            .map_err(|e| parse(format!("not a synthesis report (report.json): {e}")))?;
+        let report: ReportDoc = serde_json::from_str(text).map_err(|e| {
+            report_error(
+                source_name,
+                format!("not a synthesis report (report.json): {e}"),
+            )
+        })?;
+        Self::from_report_doc(&report, source_name, id)
+    }
+
+    /// Design `id` of a synthesis report read from any serde deserializer with the shape of
+    /// `report.json` (e.g. the dict of Python's `synthesize_report` through `pythonize`).
+    pub fn from_report_deserializer<'de, D: serde::Deserializer<'de>>(
+        deserializer: D,
+        source_name: &str,
+        id: &str,
+    ) -> Result<Self> {
+        let report = ReportDoc::deserialize(deserializer).map_err(|e| {
+            report_error(
+                source_name,
+                format!("not a synthesis report (report.json): {e}"),
+            )
+        })?;
+        Self::from_report_doc(&report, source_name, id)
+    }
+
+    /// Design `id` of a parsed report.
+    fn from_report_doc(report: &ReportDoc, source_name: &str, id: &str) -> Result<Self> {
+        let parse = |message: String| report_error(source_name, message);
         report
             .config
             .validate()
@@ -513,6 +534,15 @@ pub fn drawn_designs(report: &SynthReport, kind: TendonKind) -> Result<Vec<(Stri
         .collect()
 }
 
+/// A parse error of a synthesis report named `source_name`.
+fn report_error(source_name: &str, message: String) -> TendonError {
+    TendonError::Parse {
+        source_name: source_name.into(),
+        line: 0,
+        message,
+    }
+}
+
 /// The part of `report.json` the export reads.
 #[derive(Deserialize)]
 struct ReportDoc {
@@ -702,6 +732,25 @@ mod tests {
         assert_eq!(
             e,
             "r.json: design \"2x3-7\" is not in the report (its designs: 2x3-1)"
+        );
+        // The same report through a deserializer (as the Python dict crosses) gives the same model.
+        let value: serde_json::Value = serde_json::from_str(&report).unwrap();
+        let from_value = MjcfDesign::from_report_deserializer(&value, "<dict>", "2x3-1").unwrap();
+        let from_text = MjcfDesign::from_report(&report, "r.json", "2x3-1").unwrap();
+        assert_eq!(
+            from_value.to_xml(TendonKind::Fixed).unwrap(),
+            from_text.to_xml(TendonKind::Fixed).unwrap()
+        );
+        let e = MjcfDesign::from_report_deserializer(
+            &serde_json::json!({"designs": []}),
+            "<dict>",
+            "x",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.starts_with("<dict>: not a synthesis report") && e.contains("config"),
+            "{e}"
         );
     }
 }
