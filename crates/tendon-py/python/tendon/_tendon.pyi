@@ -1,5 +1,6 @@
 """Type stubs of the compiled module ``tendon._tendon`` (re-exported by ``tendon``)."""
 
+import os
 from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -7,6 +8,7 @@ import numpy.typing as npt
 
 ArrayLike = Union[npt.NDArray[Any], Sequence[Sequence[float]]]
 VectorLike = Union[npt.NDArray[Any], Sequence[float]]
+PathLike = Union[str, "os.PathLike[str]"]
 
 # --- number analysis (Ludvig 5.3) ---
 def number_analysis(n: int) -> Dict[str, Any]:
@@ -70,20 +72,12 @@ class Shard:
 
 def merge_counts(parts: Sequence[Dict[str, Any]]) -> Dict[str, int]:
     """Counts of the whole job from the counts of its shards 0..K-1 (each once)."""
-# --- number analysis (Ludvig 5.3) ---
-def number_analysis(n: int) -> Dict[str, Any]:
-    """Bounds on tendons and pulleys for n joints (eqs 33, 36, 37, 39, 40, 41)."""
-    ...
-
-def pulley_counts(a: ArrayLike) -> Dict[str, Any]:
-    """Pulleys per joint of structure a (m x n), with and without degenerate pulleys."""
-    ...
 
 # --- synthesis (Ludvig Algorithm 4, Steps 4-6) ---
 ConfigLike = Union[None, Dict[str, Any], str, Any]  # Any: a path-like
 
 def synthesize(
-    config: ConfigLike = None, top: Optional[int] = None, out: Optional[str] = None
+    config: ConfigLike = None, top: Optional[int] = None, out: Optional[PathLike] = None
 ) -> List[Dict[str, Any]]:
     """Ranked designs (best first) of a design configuration (None: the bundled finger; a dict,
     a TOML string or a path). Each design is a dict with numpy ``structure`` (int8, m x n),
@@ -92,26 +86,28 @@ def synthesize(
     ...
 
 def synthesize_report(
-    config: ConfigLike = None, top: Optional[int] = None, out: Optional[str] = None
+    config: ConfigLike = None, top: Optional[int] = None, out: Optional[PathLike] = None
 ) -> Dict[str, Any]:
     """The whole report: ``config``, ``candidates``, ``filters`` (survivors after each Step 4
     filter) and ``designs`` (all, best first, as in ``synthesize``)."""
+    ...
+
 # --- MuJoCo bridge (issue 11): MJCF export; from_mujoco and read_matrix are pure Python ---
 
 def export_mjcf(
     report: Union[str, Dict[str, Any], Any],
     design: str,
-    out: Optional[str] = None,
+    out: Optional[PathLike] = None,
     fixed: bool = False,
 ) -> str:
     """MJCF text of design ``design`` (its id) of a synthesis report (path of report.json, its
-    JSON text or the dict of synthesize_report): spatial tendons wrapping one cylinder per pulley
+    JSON text or the dict of synthesize_report, read without JSON text): spatial tendons wrapping one cylinder per pulley
     (``<fixed>`` tendons with coef = −a_ij when ``fixed``), pull-only motors (gear −1, control
     f ≥ 0 pulls with f N, limit tendons.max_force), tendonpos/actuatorfrc sensors. dL/dq = −A.
     ``out`` also writes the file (whole or not at all)."""
     ...
 
-def _read_matrix(path: Any) -> Dict[str, Any]: ...
+def _read_matrix(path: PathLike) -> Dict[str, Any]: ...
 
 # --- inverse torque task and unilateral dexterity (issue 4) ---
 
@@ -151,7 +147,7 @@ class RealtimeDistributor:
         """τ_p (eq 58) of the last call, NaN before the first."""
         ...
 
-def dexterity(j: Any) -> Dict[str, Any]:
+def dexterity(j: Union[ArrayLike, npt.NDArray[Any]]) -> Dict[str, Any]:
     """ud1, uf1, h, h_min, singular_values, condition of J (m, n) or a batch (k, m, n)."""
     ...
 
@@ -233,7 +229,7 @@ class TensionOptimizer:
         vectors)."""
         ...
     def solve_batch(
-        self, particulars: ArrayLike, basis: npt.NDArray[Any], warm_start: bool = True
+        self, particulars: ArrayLike, basis: ArrayLike, warm_start: bool = True
     ) -> Dict[str, Any]:
         """Stacked results for (k, s + r) particular solutions; basis (s + r, e) or (k, s + r, e).
         Keys: status (list), y (k, e), solution (k, s + r), tensions (k, r), tau (k, q), sigma
@@ -244,7 +240,7 @@ class TensionOptimizer:
         self,
         wrenches: ArrayLike,
         right_inverse: ArrayLike,
-        basis: npt.NDArray[Any],
+        basis: ArrayLike,
         warm_start: bool = True,
     ) -> Dict[str, Any]:
         """Like solve_batch for (k, 6n) wrenches, each mapped to f̄_p = Ḡ_K̄^R F^B by the right
@@ -269,10 +265,10 @@ def analyze_model(
     """gbar, kbar, stiffness_map, right_inverse, basis (E), internal (N(Ḡ)), rank, contacts, tendons, gamma."""
 # --- simulate (hand simulation of Gabiccini et al., section VI) ---
 def simulate_hand(
-    hand: Optional[str] = None,
+    hand: Optional[PathLike] = None,
     hand_toml: Optional[str] = None,
     duration: float = 3.0,
-    out: Optional[str] = None,
+    out: Optional[PathLike] = None,
     viz_every: int = 10,
 ) -> Dict[str, Any]:
     """Simulate the three-finger hand; numpy arrays of time, object pose, reference, tensions,
