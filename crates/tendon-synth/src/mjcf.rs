@@ -741,13 +741,10 @@ mod tests {
             from_value.to_xml(TendonKind::Fixed).unwrap(),
             from_text.to_xml(TendonKind::Fixed).unwrap()
         );
-        let e = MjcfDesign::from_report_deserializer(
-            &serde_json::json!({"designs": []}),
-            "<dict>",
-            "x",
-        )
-        .unwrap_err()
-        .to_string();
+        let e =
+            MjcfDesign::from_report_deserializer(serde_json::json!({"designs": []}), "<dict>", "x")
+                .unwrap_err()
+                .to_string();
         assert!(
             e.starts_with("<dict>: not a synthesis report") && e.contains("config"),
             "{e}"
