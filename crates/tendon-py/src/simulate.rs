@@ -1,6 +1,6 @@
 //! Python functions of the `simulate` capability: the hand simulation of section VI.
 
-use crate::convert::{py_err, to_array1, to_array2};
+use crate::convert::{py_err, to_array1, to_array2, to_py};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tendon_sim::{self as sim, Compression, Hand, HandSpec, LogOptions, Logging, SimOptions};
@@ -156,10 +156,7 @@ fn simulate_hand<'py>(
             .map(|t| t.name.clone())
             .collect::<Vec<_>>(),
     )?;
-    let summary = serde_json::to_string(&res.summary)
-        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
-    let json = py.import("json")?;
-    d.set_item("summary", json.call_method1("loads", (summary,))?)?;
+    d.set_item("summary", to_py(py, &res.summary)?)?;
     Ok(d)
 }
 
