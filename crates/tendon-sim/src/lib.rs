@@ -14,7 +14,8 @@
 //!   the assembled Ḡ, K̄ and the dynamics step;
 //! - [`trajectory`], [`mod@reference`], [`control`]: the ellipse, (33), and (34)-(36);
 //!   [`blocktri`]: the block-tridiagonal Cholesky that (33) solves with;
-//! - [`run`]: the loop and its summary; [`log`]: the MCAP file; [`plot`]: SVG figures.
+//! - [`run`]: the loop; [`record`]: what it produces (step records, frames, summary);
+//!   [`log`]: the MCAP file; [`plot`]: SVG figures.
 //!
 //! Coordinates: the twist of every body is that of its barycentric frame expressed in the palm
 //! frame {P} (θ̇_j = (v_j, ω_j)), its wrench the force and the moment about the barycentre in
@@ -26,6 +27,7 @@ pub mod hand;
 pub mod log;
 pub mod montana;
 pub mod plot;
+pub mod record;
 pub mod reference;
 pub mod rigid;
 pub mod run;

@@ -33,7 +33,7 @@
 //! identical inputs give byte-identical files. The wall-clock figures are reported only in the JSON summary.
 
 use super::hand::Hand;
-use super::run::{Frame, StepRecord};
+use super::record::{Frame, SimResult, StepRecord};
 use foxglove::Encode;
 use foxglove::messages as fx;
 use mcap::records::MessageHeader;
@@ -498,7 +498,7 @@ impl Sink for Live {
 }
 
 /// The streaming encoder of a run: fed one frame (and its step record) at a time, on the
-/// logging thread or from a finished [`super::run::SimResult`].
+/// logging thread or from a finished [`SimResult`].
 pub struct Logger {
     hand: Hand,
     offsets: Vec<usize>,
@@ -870,7 +870,7 @@ pub fn scene_update(
 
 /// The MCAP file of a finished run, as bytes (write it with [`tendon_core::io::write_atomic`]);
 /// byte-identical to the file [`super::run::simulate_logged`] writes while it runs.
-pub fn mcap_bytes(res: &super::run::SimResult, opts: &LogOptions) -> Result<Vec<u8>> {
+pub fn mcap_bytes(res: &SimResult, opts: &LogOptions) -> Result<Vec<u8>> {
     let mut log = Logger::new(
         &res.hand,
         &res.offsets,
