@@ -21,6 +21,20 @@ impl CliError {
     }
 }
 
+/// A command-line usage error of clap as one line: its first paragraph (the message and, for
+/// missing arguments, their names) joined, without clap's `error: `, followed by `(see --help)`.
+pub fn usage(e: &clap::Error) -> String {
+    let text = e.render().to_string();
+    let first: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.is_empty())
+        .collect();
+    let first = first.join(" ");
+    let first = first.strip_prefix("error: ").unwrap_or(&first);
+    format!("{first} (see --help)")
+}
+
 impl From<TendonError> for CliError {
     fn from(e: TendonError) -> Self {
         CliError::input(e.to_string())

@@ -6,6 +6,7 @@ mod cmd;
 mod failure;
 mod output;
 mod progress;
+mod values;
 
 use clap::{Parser, Subcommand};
 use failure::CliError;
@@ -55,7 +56,21 @@ enum Command {
 }
 
 fn main() {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // --help and --version print and exit 0, a bare `tendon` prints the help and exits 2, as
+        // clap does; every other usage error is one line.
+        Err(e)
+            if !e.use_stderr()
+                || e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand =>
+        {
+            e.exit()
+        }
+        Err(e) => {
+            eprintln!("tendon: {}", failure::usage(&e));
+            std::process::exit(2);
+        }
+    };
     let global = Global { quiet: cli.quiet };
     let result = match &cli.command {
         Command::Check(a) => cmd::check::run(a, global),

@@ -46,7 +46,7 @@ fn run_report(
         let mut r = run(&cfg, &NoProgress)?;
         match out {
             Some(dir) => {
-                report::write(&mut r, &dir, top)?;
+                report::write(&mut r, &dir, top, &[])?;
             }
             None => report::name_schematics(&mut r, top),
         }

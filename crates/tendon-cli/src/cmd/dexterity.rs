@@ -45,7 +45,7 @@ pub struct Args {
     #[arg(long)]
     pub global: bool,
     /// Rotations drawn on SO(3) for the global measures (at least 1).
-    #[arg(long, default_value_t = 20000, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, default_value_t = 20000, value_parser = crate::values::at_least_one)]
     pub samples: u64,
     /// Reproduce Tables 1-3 (Powell optimization), printed as markdown (or JSON).
     #[arg(long)]

@@ -13,7 +13,7 @@
 
 use crate::Global;
 use crate::failure::CliError;
-use crate::output::{print_json, write_file};
+use crate::output::print_json;
 use crate::progress::bar;
 use indicatif::ProgressBar;
 use std::io::IsTerminal;
@@ -37,7 +37,7 @@ pub struct Args {
     #[arg(long, default_value = "synth-report")]
     pub out: PathBuf,
     /// Number of top designs drawn and listed, at least 1 (default: rank.top of the configuration).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, value_parser = crate::values::at_least_one)]
     pub top: Option<u64>,
     /// Print the summary as JSON on stdout.
     #[arg(long)]
@@ -211,12 +211,7 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
     } else {
         Vec::new()
     };
-    let mut files = report::write(&mut result, &args.out, top)?;
-    for (name, text) in models {
-        let path = args.out.join(name);
-        write_file(&path, text.as_bytes())?;
-        files.push(path);
-    }
+    let files = report::write(&mut result, &args.out, top, &models)?;
     if args.json {
         print_json(&serde_json::json!({
             "out": args.out.display().to_string(),

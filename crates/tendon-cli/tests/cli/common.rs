@@ -19,13 +19,7 @@ pub fn run(args: &[&str], stdin: Option<&str>) -> Output {
 
 /// Runs `tendon args...`, asserts exit 0 and parses stdout as JSON.
 pub fn json(args: &[&str], stdin: Option<&str>) -> serde_json::Value {
-    let out = run(args, stdin);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "tendon {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = succeeded(args, stdin);
     serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
         panic!(
             "tendon {args:?}: stdout is not JSON ({e}): {}",
@@ -36,6 +30,11 @@ pub fn json(args: &[&str], stdin: Option<&str>) -> serde_json::Value {
 
 /// Runs `tendon args...`, asserts exit 0 and returns stdout as text.
 pub fn text(args: &[&str], stdin: Option<&str>) -> String {
+    String::from_utf8(succeeded(args, stdin).stdout).expect("UTF-8 output")
+}
+
+/// Runs `tendon args...` and asserts exit 0 (the message names the arguments and shows stderr).
+pub fn succeeded(args: &[&str], stdin: Option<&str>) -> Output {
     let out = run(args, stdin);
     assert_eq!(
         out.status.code(),
@@ -43,25 +42,31 @@ pub fn text(args: &[&str], stdin: Option<&str>) -> String {
         "tendon {args:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    String::from_utf8(out.stdout).expect("UTF-8 output")
+    out
 }
 
 /// Asserts that `tendon args...` is refused as bad input: exit 2, nothing on stdout and exactly
-/// one line on stderr, `tendon: ...`, that contains `needle`.
-pub fn refused(args: &[&str], stdin: Option<&str>, needle: &str) {
+/// one line on stderr, `tendon: ...`; returns that line.
+pub fn refusal(args: &[&str], stdin: Option<&str>) -> String {
     let out = run(args, stdin);
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
     assert_eq!(out.status.code(), Some(2), "tendon {args:?}: {err}");
     assert_eq!(err.lines().count(), 1, "tendon {args:?}: {err}");
     assert!(err.starts_with("tendon: "), "tendon {args:?}: {err}");
     assert!(
-        err.contains(needle),
-        "tendon {args:?}: {err:?} lacks {needle:?}"
-    );
-    assert!(
         out.stdout.is_empty(),
         "tendon {args:?} printed {}",
         String::from_utf8_lossy(&out.stdout)
+    );
+    err
+}
+
+/// [`refusal`] whose line contains `needle`.
+pub fn refused(args: &[&str], stdin: Option<&str>, needle: &str) {
+    let err = refusal(args, stdin);
+    assert!(
+        err.contains(needle),
+        "tendon {args:?}: {err:?} lacks {needle:?}"
     );
 }
 

@@ -4,6 +4,23 @@
 use crate::common::{json, refused, text};
 use serde_json::Value;
 
+/// `enumerate --dof DOF --tendons M --count --json [--shard SHARD]` as JSON.
+fn count(dof: &str, tendons: &str, shard: Option<&str>) -> Value {
+    let mut args = vec![
+        "enumerate",
+        "--dof",
+        dof,
+        "--tendons",
+        tendons,
+        "--count",
+        "--json",
+    ];
+    if let Some(s) = shard {
+        args.extend(["--shard", s]);
+    }
+    json(&args, None)
+}
+
 fn lines(out: &str) -> Vec<Value> {
     out.lines()
         .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{l}: {e}")))
@@ -12,18 +29,7 @@ fn lines(out: &str) -> Vec<Value> {
 
 #[test]
 fn counts_of_three_joints_four_tendons() {
-    let v = json(
-        &[
-            "enumerate",
-            "--dof",
-            "3",
-            "--tendons",
-            "4",
-            "--count",
-            "--json",
-        ],
-        None,
-    );
+    let v = count("3", "4", None);
     assert_eq!(v["dof"], 3);
     assert_eq!(v["tendons"], 4);
     assert_eq!(v["subsets"], 14950, "C(26, 4)");
@@ -40,18 +46,7 @@ fn counts_of_three_joints_four_tendons() {
 
 #[test]
 fn streamed_classes_agree_with_the_counts() {
-    let counts = json(
-        &[
-            "enumerate",
-            "--dof",
-            "2",
-            "--tendons",
-            "4",
-            "--count",
-            "--json",
-        ],
-        None,
-    );
+    let counts = count("2", "4", None);
     let feasible = lines(&text(&["enumerate", "--dof", "2", "--tendons", "4"], None));
     assert_eq!(
         feasible.len() as u64,
@@ -150,35 +145,11 @@ fn csv_and_text_formats() {
 
 #[test]
 fn shards_partition_the_job() {
-    let whole = json(
-        &[
-            "enumerate",
-            "--dof",
-            "3",
-            "--tendons",
-            "4",
-            "--count",
-            "--json",
-        ],
-        None,
-    );
+    let whole = count("3", "4", None);
     let mut sum = [0u64; 4];
     for i in 0..3 {
         let shard = format!("{i}/3");
-        let v = json(
-            &[
-                "enumerate",
-                "--dof",
-                "3",
-                "--tendons",
-                "4",
-                "--count",
-                "--json",
-                "--shard",
-                &shard,
-            ],
-            None,
-        );
+        let v = count("3", "4", Some(&shard));
         assert_eq!(v["shard"]["index"], i, "{v}");
         assert_eq!(v["shard"]["count"], 3, "{v}");
         for (k, key) in ["subsets", "classes", "feasible_subsets", "feasible_classes"]
@@ -197,30 +168,20 @@ fn shards_partition_the_job() {
 
 #[test]
 fn thread_count_does_not_change_the_output() {
-    let one = text(
-        &[
-            "enumerate",
-            "--dof",
-            "3",
-            "--tendons",
-            "4",
-            "--threads",
-            "1",
-        ],
-        None,
-    );
-    let two = text(
-        &[
-            "enumerate",
-            "--dof",
-            "3",
-            "--tendons",
-            "4",
-            "--threads",
-            "2",
-        ],
-        None,
-    );
+    let [one, two] = ["1", "2"].map(|threads| {
+        text(
+            &[
+                "enumerate",
+                "--dof",
+                "3",
+                "--tendons",
+                "4",
+                "--threads",
+                threads,
+            ],
+            None,
+        )
+    });
     assert_eq!(one, two);
     assert_eq!(one.lines().count(), 99);
 }

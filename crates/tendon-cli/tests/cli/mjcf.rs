@@ -2,13 +2,9 @@
 //! `distribute` reading the exported MJCF, plus every bad input of issue 11 (exit 2, one line
 //! naming the file and the element, nothing written).
 
-use crate::common::{self, run};
+use crate::common::{self, json, refusal, run, succeeded};
 use std::path::{Path, PathBuf};
 use std::process::Output;
-
-fn tendon(args: &[&str]) -> Output {
-    run(args, None)
-}
 
 fn scratch(name: &str) -> PathBuf {
     common::scratch(&format!("mjcf-{name}"))
@@ -30,13 +26,13 @@ fn synth(dir: &Path, extra: &[&str]) -> Output {
         out.to_str().unwrap(),
     ];
     args.extend_from_slice(extra);
-    tendon(&args)
+    run(&args, None)
 }
 
-fn stderr_line(out: &Output) -> String {
-    let text = String::from_utf8(out.stderr.clone()).unwrap();
-    assert_eq!(text.lines().count(), 1, "one line: {text}");
-    text
+/// [`synth`], asserting that it succeeds.
+fn synthesized(dir: &Path, extra: &[&str]) {
+    let out = synth(dir, extra);
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
 }
 
 fn report_matrix(dir: &Path) -> serde_json::Value {
@@ -48,8 +44,7 @@ fn report_matrix(dir: &Path) -> serde_json::Value {
 #[test]
 fn synth_mjcf_writes_a_model_beside_each_svg_and_check_reads_the_fixed_one() {
     let dir = scratch("synth");
-    let out = synth(&dir, &["--mjcf", "--fixed"]);
-    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    synthesized(&dir, &["--mjcf", "--fixed"]);
     let design = report_matrix(&dir);
     let id = design["id"].as_str().unwrap();
     let svg = dir.join("report").join(design["svg"].as_str().unwrap());
@@ -61,19 +56,14 @@ fn synth_mjcf_writes_a_model_beside_each_svg_and_check_reads_the_fixed_one() {
     );
 
     // check on the fixed export = check on the report's matrix (verdict, null vector, names).
-    let json = dir.join("a.json");
+    let matrix = dir.join("a.json");
     std::fs::write(
-        &json,
+        &matrix,
         serde_json::json!({"matrix": design["matrix"]}).to_string(),
     )
     .unwrap();
-    let from_xml = tendon(&["check", xml.to_str().unwrap(), "--json"]);
-    let from_json = tendon(&["check", json.to_str().unwrap(), "--json"]);
-    assert_eq!(from_xml.status.code(), Some(0), "{from_xml:?}");
-    let (a, b): (serde_json::Value, serde_json::Value) = (
-        serde_json::from_slice(&from_xml.stdout).unwrap(),
-        serde_json::from_slice(&from_json.stdout).unwrap(),
-    );
+    let a = json(&["check", xml.to_str().unwrap(), "--json"], None);
+    let b = json(&["check", matrix.to_str().unwrap(), "--json"], None);
     assert_eq!(a["feasible"], true);
     for key in [
         "feasible",
@@ -84,31 +74,28 @@ fn synth_mjcf_writes_a_model_beside_each_svg_and_check_reads_the_fixed_one() {
     ] {
         assert_eq!(a[key], b[key], "{key}");
     }
-    let text = tendon(&["check", xml.to_str().unwrap()]);
-    let table = String::from_utf8(text.stdout).unwrap();
+    let table = common::text(&["check", xml.to_str().unwrap()], None);
     assert!(table.contains("t1") && table.contains("q2"), "{table}");
 
     // distribute on the export = distribute on the matrix.
     for criterion in ["sum", "max", "norm"] {
         let args = |f: &Path| {
-            tendon(&[
-                "distribute",
-                f.to_str().unwrap(),
-                "--torque",
-                "0.05,-0.02",
-                "--criterion",
-                criterion,
-                "--fmin",
-                "1",
-                "--json",
-            ])
+            json(
+                &[
+                    "distribute",
+                    f.to_str().unwrap(),
+                    "--torque",
+                    "0.05,-0.02",
+                    "--criterion",
+                    criterion,
+                    "--fmin",
+                    "1",
+                    "--json",
+                ],
+                None,
+            )
         };
-        let (x, y) = (args(&xml), args(&json));
-        assert_eq!(x.status.code(), Some(0), "{x:?}");
-        let (x, y): (serde_json::Value, serde_json::Value) = (
-            serde_json::from_slice(&x.stdout).unwrap(),
-            serde_json::from_slice(&y.stdout).unwrap(),
-        );
+        let (x, y) = (args(&xml), args(&matrix));
         assert_eq!(x["forces"], y["forces"], "{criterion}");
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -117,37 +104,40 @@ fn synth_mjcf_writes_a_model_beside_each_svg_and_check_reads_the_fixed_one() {
 #[test]
 fn mjcf_command_exports_spatial_and_fixed_and_check_refuses_spatial() {
     let dir = scratch("command");
-    assert_eq!(synth(&dir, &[]).status.code(), Some(0));
+    synthesized(&dir, &[]);
     let id = report_matrix(&dir)["id"].as_str().unwrap().to_string();
     let report = dir.join("report/report.json");
     let spatial = dir.join("spatial.xml");
-    let out = tendon(&[
-        "mjcf",
-        report.to_str().unwrap(),
-        "--design",
-        &id,
-        "--out",
-        spatial.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    succeeded(
+        &[
+            "mjcf",
+            report.to_str().unwrap(),
+            "--design",
+            &id,
+            "--out",
+            spatial.to_str().unwrap(),
+        ],
+        None,
+    );
     let text = std::fs::read_to_string(&spatial).unwrap();
     assert!(text.contains("<spatial name=\"t1\">") && text.contains("sidesite="));
     assert!(text.contains("gear=\"-1\"") && text.contains("ctrlrange=\"0 300\""));
     // Deterministic: the same export gives the same bytes.
     let again = dir.join("again.xml");
-    tendon(&[
-        "mjcf",
-        report.to_str().unwrap(),
-        "--design",
-        &id,
-        "--out",
-        again.to_str().unwrap(),
-    ]);
+    succeeded(
+        &[
+            "mjcf",
+            report.to_str().unwrap(),
+            "--design",
+            &id,
+            "--out",
+            again.to_str().unwrap(),
+        ],
+        None,
+    );
     assert_eq!(std::fs::read(&again).unwrap(), text.as_bytes());
 
-    let out = tendon(&["check", spatial.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(2));
-    let line = stderr_line(&out);
+    let line = refusal(&["check", spatial.to_str().unwrap()], None);
     assert!(
         line.contains(spatial.to_str().unwrap())
             && line.contains("<spatial name=\"t1\">")
@@ -161,10 +151,7 @@ fn mjcf_command_exports_spatial_and_fixed_and_check_refuses_spatial() {
 fn check_error(dir: &Path, name: &str, xml: &str) -> String {
     let path = dir.join(name);
     std::fs::write(&path, xml).unwrap();
-    let out = tendon(&["check", path.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(2), "{out:?}");
-    assert!(out.stdout.is_empty());
-    let line = stderr_line(&out);
+    let line = refusal(&["check", path.to_str().unwrap()], None);
     assert!(line.contains(path.to_str().unwrap()), "{line}");
     line
 }
@@ -207,19 +194,20 @@ fn bad_mjcf_input_is_one_line_naming_file_and_element() {
 #[test]
 fn bad_export_requests_exit_2_and_write_nothing() {
     let dir = scratch("export");
-    assert_eq!(synth(&dir, &[]).status.code(), Some(0));
+    synthesized(&dir, &[]);
     let report = dir.join("report/report.json");
     let target = dir.join("x.xml");
-    let out = tendon(&[
-        "mjcf",
-        report.to_str().unwrap(),
-        "--design",
-        "2x9-1",
-        "--out",
-        target.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    let line = stderr_line(&out);
+    let line = refusal(
+        &[
+            "mjcf",
+            report.to_str().unwrap(),
+            "--design",
+            "2x9-1",
+            "--out",
+            target.to_str().unwrap(),
+        ],
+        None,
+    );
     assert!(
         line.contains(report.to_str().unwrap())
             && line.contains("design \"2x9-1\" is not in the report"),
@@ -229,46 +217,55 @@ fn bad_export_requests_exit_2_and_write_nothing() {
 
     let id = report_matrix(&dir)["id"].as_str().unwrap().to_string();
     let unwritable = dir.join("missing-dir/x.xml");
-    let out = tendon(&[
-        "mjcf",
-        report.to_str().unwrap(),
-        "--design",
-        &id,
-        "--out",
-        unwritable.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    let line = stderr_line(&out);
+    let line = refusal(
+        &[
+            "mjcf",
+            report.to_str().unwrap(),
+            "--design",
+            &id,
+            "--out",
+            unwritable.to_str().unwrap(),
+        ],
+        None,
+    );
     assert!(line.contains(unwritable.to_str().unwrap()), "{line}");
     assert!(!dir.join("missing-dir").exists());
 
-    let out = tendon(&[
-        "mjcf",
-        dir.join("design.toml").to_str().unwrap(),
-        "--design",
-        &id,
-        "--out",
-        target.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(stderr_line(&out).contains("not a synthesis report"));
+    assert!(
+        refusal(
+            &[
+                "mjcf",
+                dir.join("design.toml").to_str().unwrap(),
+                "--design",
+                &id,
+                "--out",
+                target.to_str().unwrap(),
+            ],
+            None,
+        )
+        .contains("not a synthesis report")
+    );
     assert!(!target.exists());
 
     // A configuration the export cannot serve is refused before anything is written.
     let cfg = dir.join("no-limit.toml");
     std::fs::write(&cfg, CONFIG.replace("max_force = 300.0", "")).unwrap();
     let fresh = dir.join("fresh");
-    let out = tendon(&[
-        "synth",
-        "--quiet",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        fresh.to_str().unwrap(),
-        "--mjcf",
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(stderr_line(&out).contains("tendons.max_force"));
+    assert!(
+        refusal(
+            &[
+                "synth",
+                "--quiet",
+                "--config",
+                cfg.to_str().unwrap(),
+                "--out",
+                fresh.to_str().unwrap(),
+                "--mjcf",
+            ],
+            None,
+        )
+        .contains("tendons.max_force")
+    );
     assert!(!fresh.exists());
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -3,7 +3,7 @@
 //! design (fast in the debug build): the report files, the JSON summary against report.json,
 //! `--top`, `--print-default` and bad configurations.
 
-use crate::common::{json, refused, run, scratch, text};
+use crate::common::{json, refused, run, scratch, succeeded, text};
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
@@ -51,8 +51,7 @@ fn synth_estimates_step_5_and_writes_a_fresh_report() {
     std::fs::write(&cfg, SMALL).unwrap();
     let out = dir.join("report");
     let (cfg, out_s) = (cfg.to_str().unwrap(), out.to_str().unwrap());
-    let o = tendon(&["synth", "--config", cfg, "--out", out_s]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = succeeded(&["synth", "--config", cfg, "--out", out_s], None);
     let err = stderr(&o);
     assert!(
         err.contains("Step 5: 3 admissible structures") && err.contains("expected"),
@@ -60,8 +59,10 @@ fn synth_estimates_step_5_and_writes_a_fresh_report() {
     );
     assert_eq!(svgs(&out).len(), 3);
     // The same directory with fewer designs drawn: no schematic of the earlier report stays.
-    let o = tendon(&["synth", "--config", cfg, "--out", out_s, "--top", "1"]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    succeeded(
+        &["synth", "--config", cfg, "--out", out_s, "--top", "1"],
+        None,
+    );
     let left = svgs(&out);
     assert_eq!(left.len(), 1, "{left:?}");
     assert!(left[0].starts_with("design-1-"), "{left:?}");
@@ -70,8 +71,7 @@ fn synth_estimates_step_5_and_writes_a_fresh_report() {
     assert_eq!(report["designs"][0]["svg"], left[0].as_str());
     assert_eq!(report["estimate"]["structures"], 3);
     // --quiet: nothing on stderr.
-    let o = tendon(&["--quiet", "synth", "--config", cfg, "--out", out_s]);
-    assert_eq!(o.status.code(), Some(0));
+    let o = succeeded(&["--quiet", "synth", "--config", cfg, "--out", out_s], None);
     assert!(o.stderr.is_empty(), "{}", stderr(&o));
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -105,22 +105,27 @@ fn synth_refuses_a_long_job_without_force() {
 
 #[test]
 fn zero_counts_are_refused_with_exit_2() {
-    let o = tendon(&["synth", "--top", "0"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--top"), "{}", stderr(&o));
-    let o = tendon(&[
-        "dexterity",
-        "--spherical",
-        "--lb",
-        "1.1236",
-        "--lp",
-        "1.1439",
-        "--global",
+    refused(&["synth", "--top", "0"], None, "--top");
+    refused(&["synth", "--top", "0"], None, "must be at least 1");
+    refused(&["synth", "--top", "x"], None, "not a whole number");
+    // Any usage error is one line, not clap's block with the usage.
+    refused(&["check", "--no-such-flag"], None, "--no-such-flag");
+    refused(&["enumerate", "--dof", "3"], None, "--tendons");
+    refused(
+        &[
+            "dexterity",
+            "--spherical",
+            "--lb",
+            "1.1236",
+            "--lp",
+            "1.1439",
+            "--global",
+            "--samples",
+            "0",
+        ],
+        None,
         "--samples",
-        "0",
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--samples"), "{}", stderr(&o));
+    );
 }
 
 #[test]
@@ -128,27 +133,27 @@ fn merge_accepts_json() {
     let dir = temp_dir("merge");
     let mut files = Vec::new();
     for i in 0..3 {
-        let o = tendon(&[
-            "enumerate",
-            "--dof",
-            "3",
-            "--tendons",
-            "4",
-            "--count",
-            "--json",
-            "--shard",
-            &format!("{i}/3"),
-        ]);
-        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let o = succeeded(
+            &[
+                "enumerate",
+                "--dof",
+                "3",
+                "--tendons",
+                "4",
+                "--count",
+                "--json",
+                "--shard",
+                &format!("{i}/3"),
+            ],
+            None,
+        );
         let f = dir.join(format!("part{i}.json"));
         std::fs::write(&f, &o.stdout).unwrap();
         files.push(f.to_str().unwrap().to_string());
     }
     let mut args = vec!["merge", "--json"];
     args.extend(files.iter().map(String::as_str));
-    let o = tendon(&args);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v = json(&args, None);
     assert_eq!(v["classes"], 2042);
     assert_eq!(v["feasible_classes"], 99);
     std::fs::remove_dir_all(&dir).unwrap();
@@ -189,7 +194,7 @@ fn config(dir: &Path, body: &str) -> String {
 
 #[test]
 fn small_design_report() {
-    let dir = scratch("synth-small");
+    let dir = temp_dir("small");
     let cfg = config(&dir, TORQUE_BOX);
     let out = dir.join("report");
     let out_s = out.display().to_string();
@@ -249,17 +254,7 @@ fn small_design_report() {
         "{t}"
     );
     assert!(t.contains("report: "), "{t}");
-    let svgs = std::fs::read_dir(&out1)
-        .unwrap()
-        .filter(|e| {
-            e.as_ref()
-                .unwrap()
-                .path()
-                .extension()
-                .is_some_and(|x| x == "svg")
-        })
-        .count();
-    assert_eq!(svgs, 1);
+    assert_eq!(svgs(Path::new(&out1)).len(), 1);
 }
 
 #[test]
@@ -270,7 +265,7 @@ fn print_default_is_the_bundled_configuration() {
         "{t}"
     );
     // It is a valid configuration of its own: rejecting one of its keys' values is an error.
-    let dir = scratch("synth-default");
+    let dir = temp_dir("default");
     let broken = t.replacen("[mechanism]", "[mechanism]\nsamples_per_joint = -3\n#", 1);
     let cfg = config(&dir, &broken);
     let out = dir.join("r").display().to_string();
@@ -283,7 +278,7 @@ fn print_default_is_the_bundled_configuration() {
 
 #[test]
 fn bad_configurations_exit_2_with_one_line() {
-    let dir = scratch("synth-bad");
+    let dir = temp_dir("bad");
     let out = dir.join("r").display().to_string();
     for (body, needle) in [
         (

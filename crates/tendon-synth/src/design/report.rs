@@ -121,10 +121,16 @@ fn task_text(report: &SynthReport) -> String {
     }
 }
 
-/// Writes `report.json`, `report.md` and the SVGs of the top `top` designs into `dir` (created if
-/// missing), and removes the `design-*.svg` of an earlier report there, so that `dir` holds one
+/// Writes `report.json`, `report.md`, the SVGs of the top `top` designs and the `extra` files
+/// (name, text: the MuJoCo models of `synth --mjcf`) into `dir` (created if missing), and
+/// removes the `design-*.svg`/`design-*.xml` of an earlier report there, so that `dir` holds one
 /// complete report; returns the paths written.
-pub fn write(report: &mut SynthReport, dir: &Path, top: usize) -> Result<Vec<PathBuf>> {
+pub fn write(
+    report: &mut SynthReport,
+    dir: &Path,
+    top: usize,
+    extra: &[(String, String)],
+) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).map_err(|e| TendonError::Io {
         path: dir.display().to_string(),
         message: e.to_string(),
@@ -144,6 +150,11 @@ pub fn write(report: &mut SynthReport, dir: &Path, top: usize) -> Result<Vec<Pat
             write_atomic(&path, schematic(d, r_max).as_bytes())?;
             written.push(path);
         }
+    }
+    for (name, text) in extra {
+        let path = dir.join(name);
+        write_atomic(&path, text.as_bytes())?;
+        written.push(path);
     }
     for (name, text) in [
         ("report.json", json(report)?),

@@ -81,21 +81,30 @@ fn gradient_and_hessian_match_finite_differences() {
     }
 }
 
+/// A frictionless contact on component 0 (f_z) with f_min ≤ f_z ≤ f_max.
+fn normal_contact(f_min: f64, f_max: f64) -> ContactSpec {
+    ContactSpec {
+        index: vec![0],
+        mu: 0.0,
+        f_min,
+        f_max: Some(f_max),
+        torsion: None,
+        weights: None,
+    }
+}
+
+/// A tendon on component `index` with t_min ≤ t ≤ t_max.
+fn tendon_at(index: usize, t_min: f64, t_max: f64) -> TendonSpec {
+    TendonSpec {
+        index,
+        t_min,
+        t_max: Some(t_max),
+        weights: None,
+    }
+}
+
 fn one_contact_layout(f_min: f64, f_max: f64, kappa: f64) -> ProblemLayout {
-    ProblemLayout::new(
-        1,
-        1,
-        kappa,
-        vec![ContactSpec {
-            index: vec![0],
-            mu: 0.0,
-            f_min,
-            f_max: Some(f_max),
-            torsion: None,
-            weights: None,
-        }],
-        vec![],
-    )
+    ProblemLayout::new(1, 1, kappa, vec![normal_contact(f_min, f_max)], vec![])
 }
 
 #[test]
@@ -126,20 +135,8 @@ fn contradictory_contact_and_tendon_are_infeasible() {
         2,
         1,
         0.1,
-        vec![ContactSpec {
-            index: vec![0],
-            mu: 0.0,
-            f_min: 1.0,
-            f_max: Some(5.0),
-            torsion: None,
-            weights: None,
-        }],
-        vec![TendonSpec {
-            index: 1,
-            t_min: 1.0,
-            t_max: Some(5.0),
-            weights: None,
-        }],
+        vec![normal_contact(1.0, 5.0)],
+        vec![tendon_at(1, 1.0, 5.0)],
     );
     let mut opt = TensionOptimizer::new(&layout, Settings::default()).unwrap();
     let basis = DMatrix::from_row_slice(2, 1, &[-1.0, 1.0]);
@@ -299,21 +296,13 @@ fn row_major_basis_and_both_kernel_paths_agree() {
 
 /// f̄ = [f_z, t] = [0.5 + y, 1.5 + y] with f_z ∈ [`f_min`, `f_max`] and t ∈ [0.1, `t_max`].
 fn one_free(f_min: f64, f_max: f64, t_max: f64, settings: Settings) -> TensionOptimizer {
-    let contact = ContactSpec {
-        index: vec![0],
-        mu: 0.0,
-        f_min,
-        f_max: Some(f_max),
-        torsion: None,
-        weights: None,
-    };
-    let tendon = TendonSpec {
-        index: 1,
-        t_min: 0.1,
-        t_max: Some(t_max),
-        weights: None,
-    };
-    let layout = ProblemLayout::new(2, 1, 0.05, vec![contact], vec![tendon]);
+    let layout = ProblemLayout::new(
+        2,
+        1,
+        0.05,
+        vec![normal_contact(f_min, f_max)],
+        vec![tendon_at(1, 0.1, t_max)],
+    );
     TensionOptimizer::new(&layout, settings).unwrap()
 }
 

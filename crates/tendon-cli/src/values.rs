@@ -1,0 +1,11 @@
+//! Value parsers of command-line arguments shared by several subcommands (clap's own messages for
+//! these read poorly, e.g. "0 is not in 1..18446744073709551615").
+
+/// A count of at least 1 (`--top`, `--samples`).
+pub fn at_least_one(s: &str) -> Result<u64, String> {
+    match s.parse::<u64>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(v) => Ok(v),
+        Err(_) => Err("not a whole number".into()),
+    }
+}
