@@ -8,7 +8,8 @@
 //! `E = (I − Ḡ_K̄^R Ḡ) K̄ Γ̄ᵀ S` (23): with Γ = I the column of tendon j is what one newton of
 //! tension in tendon j becomes once the springs have redistributed it, `e_{s+j} − K̄ Ḡᵀ W⁻¹ Ḡ e_{s+j}`
 //! (the tendons' stiffness scales cancel). Its rank e is decided once at t = 0 by pivoted
-//! Gram-Schmidt (relative tolerance 1e-7) and the selection S of tendons kept: E then varies
+//! Gram-Schmidt (a residual column norm at or below [`tendon_core::linalg::rank_tolerance`] of
+//! the largest column norm counts as dependent) and the selection S of tendons kept: E then varies
 //! continuously and the optimizer's warm start stays meaningful: each solve starts from the
 //! line through the last two minimizers, 2 y_k − y_(k−1) (on the default hand 0.69 Newton
 //! steps per control step, against 2.0 from y_k itself).
@@ -20,12 +21,10 @@ use super::sparse::{Envelope, SparseGbar};
 use super::system::{State, System};
 use nalgebra::{DVector, Vector3};
 use tendon_core::error::{Result, TendonError};
+use tendon_core::linalg::rank_tolerance;
 use tendon_core::tension::{
     ContactSpec, ProblemLayout, Settings, TendonSpec, TensionOptimizer, TensionSolution,
 };
-
-/// Rank tolerance of the internal-force basis, relative to the largest column norm.
-pub const RANK_TOLERANCE: f64 = 1e-7;
 
 /// The control law (34)-(36) with its buffers.
 #[derive(Debug, Clone)]
@@ -117,6 +116,7 @@ impl Controller {
             .map(|j| DVector::from_fn(dim, |i, _| full[i * sys.r + j]))
             .collect();
         let scale = cols.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        let tol = rank_tolerance(dim, sys.r, scale);
         loop {
             let mut best = (0.0, usize::MAX, DVector::zeros(dim));
             for (j, v) in cols.iter().enumerate() {
@@ -132,7 +132,7 @@ impl Controller {
                     best = (nr, j, r);
                 }
             }
-            if best.1 == usize::MAX || best.0 <= RANK_TOLERANCE * scale {
+            if best.1 == usize::MAX || best.0 <= tol {
                 break;
             }
             chosen.push(best.1);

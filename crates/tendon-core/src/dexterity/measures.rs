@@ -16,11 +16,9 @@
 
 use crate::conic::{ConicProblem, ConicStatus};
 use crate::error::{Result, TendonError};
+use crate::linalg::rank_of_singular_values;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
-
-/// Relative threshold below which a singular value counts as zero.
-const RANK_TOL: f64 = 1e-10;
 
 /// The local unilateral measures of one Jacobian.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -76,9 +74,10 @@ pub fn dexterity(j: &DMatrix<f64>) -> Result<Dexterity> {
     let sv: Vec<f64> = svd.singular_values.iter().copied().collect();
     let s1 = sv[0];
     let sn = sv[n - 1];
-    let full_rank = s1 > 0.0 && sn > RANK_TOL * s1;
+    // Rank by the one rule of `crate::linalg::rank`.
+    let rank = rank_of_singular_values(m, n, &sv);
+    let full_rank = rank == n;
     let u = svd.u.as_ref().expect("U was requested");
-    let rank = sv.iter().filter(|&&s| s > RANK_TOL * s1).count();
     let projected = null_projection(u, rank, m);
     let h = if m == n + 1 || !full_rank {
         projected

@@ -21,7 +21,7 @@
 use super::scaled::{Scaled, unit_inf};
 use crate::conic::{ConicProblem, ConicStatus};
 use crate::error::{Result, TendonError};
-use crate::linalg::{rank_of_singular_values, rank_tolerance};
+use crate::linalg::{pseudo_inverse, rank_of_singular_values, rank_tolerance};
 use crate::matrix::StructureMatrix;
 use nalgebra::{DMatrix, DVector, Dyn, SVD};
 
@@ -243,10 +243,7 @@ pub fn lp_certificate(a: &StructureMatrix) -> Result<Option<Vec<f64>>> {
 /// after projection onto the row space.
 fn null_vector_short(dm: &nalgebra::DMatrix<f64>) -> Vec<f64> {
     let n = dm.ncols();
-    let pinv = dm
-        .clone()
-        .pseudo_inverse(1e-12)
-        .expect("pseudo-inverse with a nonnegative epsilon");
+    let pinv = pseudo_inverse(dm);
     let proj = &pinv * dm;
     let (best, _) = (0..n)
         .map(|i| (i, 1.0 - proj[(i, i)]))

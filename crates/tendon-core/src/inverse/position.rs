@@ -8,6 +8,7 @@
 //! slack by `−e_j`. The same map applies to velocities (`q̇ = A⁺ φ̇`).
 
 use crate::error::{Result, TendonError};
+use crate::linalg::rank_of_singular_values;
 use crate::matrix::StructureMatrix;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
@@ -52,9 +53,8 @@ pub struct PositionSolution {
 pub fn pseudo_inverse(a: &StructureMatrix) -> Result<DMatrix<f64>> {
     let am = a.to_dmatrix();
     let svd = am.svd(true, true);
-    let s = &svd.singular_values;
-    let smax = s.max();
-    if s.iter().any(|&v| v <= 1e-12 * smax.max(1e-300)) || s.len() < a.n() {
+    // Rank by the one rule of `crate::linalg::rank`.
+    if rank_of_singular_values(a.m(), a.n(), svd.singular_values.as_slice()) < a.n() {
         return Err(TendonError::Infeasible(format!(
             "rank of the structure matrix is below n = {} (Lemma 1): joint positions are not determined",
             a.n()

@@ -6,6 +6,7 @@ pub mod rank;
 pub mod scaling;
 
 pub use rank::{
-    RELATIVE, column_basis, null_space, pinv_psd, rank, rank_of_singular_values, rank_tolerance,
+    RELATIVE, column_basis, null_space, pseudo_inverse, rank, rank_of_singular_values,
+    rank_tolerance,
 };
 pub use scaling::{Equilibration, equilibrate};

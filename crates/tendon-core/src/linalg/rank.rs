@@ -1,5 +1,8 @@
-//! Rank decisions by SVD with the crate's one documented tolerance rule, used by every rank
-//! decision of the crate (the model's (21)-(23) and the feasibility LP paths):
+//! Rank decisions by SVD with the workspace's one documented tolerance rule, used by every rank
+//! decision: the model's (21)-(23) ([`crate::model`]), the feasibility LP paths (rank and the
+//! null vector of a wide matrix), the dexterity measures (full rank of J, eq 6), the
+//! pseudo-inverse of the position task (eq 13) and the rank e of the simulation's
+//! internal-force basis (23) (`tendon-sim`):
 //!
 //! a singular value σ counts as zero when `σ ≤ max(rows, cols) · 1e-10 · σ_max`.
 //!
@@ -85,10 +88,35 @@ pub fn rank(a: &DMatrix<f64>) -> usize {
     rank_of_singular_values(m, n, sv.as_slice())
 }
 
-/// Pseudo-inverse of a symmetric positive semidefinite matrix by SVD, with [`rank_tolerance`].
-pub fn pinv_psd(a: &DMatrix<f64>) -> DMatrix<f64> {
+/// The Moore-Penrose pseudo-inverse A⁺ by SVD: singular values at or below [`rank_tolerance`]
+/// are dropped (A⁺ of the zero matrix is zero).
+pub fn pseudo_inverse(a: &DMatrix<f64>) -> DMatrix<f64> {
     let (m, n) = a.shape();
+    if m == 0 || n == 0 {
+        return DMatrix::zeros(n, m);
+    }
     let svd = a.clone().svd(true, true);
     let tol = rank_tolerance(m, n, svd.singular_values.max());
     svd.pseudo_inverse(tol).expect("u and v_t requested")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rule is relative: scaling a matrix by any positive factor keeps its rank, and a
+    /// direction 1e-12 relative to the largest is zero while one of 1e-8 is not.
+    #[test]
+    fn rank_is_scale_free_and_relative() {
+        for scale in [1e-12, 1.0, 1e12] {
+            let a = DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.0, 1e-12, 0.0, 0.0]) * scale;
+            assert_eq!(rank(&a), 1, "scale {scale}");
+            let b = DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.0, 1e-8, 0.0, 0.0]) * scale;
+            assert_eq!(rank(&b), 2, "scale {scale}");
+            let p = pseudo_inverse(&a);
+            assert!((p[(0, 0)] * scale - 1.0).abs() < 1e-12 && p[(1, 1)] == 0.0);
+        }
+        assert_eq!(rank(&DMatrix::zeros(2, 2)), 0);
+        assert_eq!(pseudo_inverse(&DMatrix::zeros(2, 3)), DMatrix::zeros(3, 2));
+    }
 }

@@ -11,7 +11,7 @@ use super::rigid::{Body, wrench_transform};
 use super::tendon::{Tendon, selection_matrix, tendon_matrix};
 use crate::error::{Result, TendonError};
 use crate::layout::{ContactSpec, ProblemLayout, TendonSpec};
-use crate::linalg::{column_basis, null_space, pinv_psd, rank};
+use crate::linalg::{column_basis, null_space, pseudo_inverse, rank};
 use nalgebra::{DMatrix, DMatrixView, DVector, Isometry3};
 use serde::{Deserialize, Serialize};
 
@@ -276,7 +276,7 @@ impl Model {
         let stiffness_map = &kdiag * inner;
         // (21) with a pseudo-inverse when Ḡ K̄ Ḡᵀ is singular.
         let gkg = &gbar * &kdiag * gbar.transpose();
-        let right_inverse = &kdiag * gbar.transpose() * pinv_psd(&gkg);
+        let right_inverse = &kdiag * gbar.transpose() * pseudo_inverse(&gkg);
         // (22)-(23).
         let b = null_space(&(&gbar * &stiffness_map));
         // B has orthonormal columns, so ‖M B‖ ≤ ‖M‖: rank of M B relative to ‖M‖.
