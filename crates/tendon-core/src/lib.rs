@@ -17,7 +17,6 @@ pub mod exact_len;
 pub mod feasibility;
 pub mod inverse;
 pub mod io;
-pub mod kernels;
 pub mod layout;
 pub mod linalg;
 pub mod matrix;

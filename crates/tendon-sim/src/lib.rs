@@ -12,15 +12,15 @@
 //!   the model built from it;
 //! - [`rigid`], [`contact`], [`tendons`], [`system`]: bodies, penalty contacts, tendon routes,
 //!   the assembled Ḡ, K̄ and the dynamics step;
-//! - [`trajectory`], [`mod@reference`], [`control`]: the ellipse, (33), and (34)-(36);
-//!   [`blocktri`]: the block-tridiagonal Cholesky that (33) solves with;
+//! - [`trajectory`], [`mod@reference`], [`control`]: the ellipse, (33), and (34)-(36) (the
+//!   Cholesky factorizations they solve with are generic numerics in
+//!   [`tendon_core::linalg`]: the block-tridiagonal one of (33), the envelope one of (21));
 //! - [`run`]: the loop; [`record`]: what it produces (step records, frames, summary);
 //!   [`log`]: the MCAP file; [`plot`]: SVG figures.
 //!
 //! Coordinates: the twist of every body is that of its barycentric frame expressed in the palm
 //! frame {P} (θ̇_j = (v_j, ω_j)), its wrench the force and the moment about the barycentre in
 //! {P}; the paper's body-frame components differ by the adjoint of the body pose only.
-pub mod blocktri;
 pub mod contact;
 pub mod control;
 pub mod hand;

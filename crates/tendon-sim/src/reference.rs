@@ -15,7 +15,7 @@
 //!   lateral direction are parallel (a planar four-bar), so each finger keeps one motion that
 //!   moves no contact: the 17 kept rows leave the 18 finger velocities a null space. The
 //!   least-norm solution Aᵀ (A Aᵀ)⁻¹ b (Cholesky of A Aᵀ, block tridiagonal by connection:
-//!   [`super::blocktri`]) has no component along it, and a
+//!   [`tendon_core::linalg::blocktri`]) has no component along it, and a
 //!   posture task ([`POSTURE_GAIN`]) steers along it towards the initial posture.
 //!
 //! The reference is integrated at the control rate with a closed-loop correction (−λ times the
@@ -24,7 +24,6 @@
 //! reaches a singular posture (dependent kept rows, [`SINGULAR_RATIO`]) makes the build return
 //! an error naming the finger and the time.
 
-use super::blocktri::BlockTridiagonal;
 use super::contact;
 use super::hand::ConnectionKind;
 use super::rigid::{self, BodyState, rotation_vector, world_inertia};
@@ -32,7 +31,8 @@ use super::system::System;
 use super::trajectory::Ellipse;
 use nalgebra::{Isometry3, Matrix3, Translation3, Vector3};
 use tendon_core::error::{Result, TendonError};
-use tendon_core::kernels::{simd_available, with_simd};
+use tendon_core::linalg::blocktri::BlockTridiagonal;
+use tendon_core::linalg::kernels::{simd_available, with_simd};
 
 /// A finger's kept constraint rows count as dependent (a singular posture) when the smallest
 /// pivot of the Cholesky factor of A Aᵀ falls below this fraction of the largest (the ratio of

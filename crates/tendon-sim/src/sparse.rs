@@ -1,7 +1,8 @@
 //! The wrench map Ḡ = [G T] (16) stored column by column as body blocks, and the symmetric
 //! matrices built from it — Ḡ K̄ Ḡᵀ of the K̄-weighted right inverse (21) and the matrix
-//! M + h D + h² K of the linearly implicit dynamics step — factored by an envelope (profile)
-//! Cholesky.
+//! M + h D + h² K of the linearly implicit dynamics step — assembled in the envelope of the
+//! hand's bodies and factored by the envelope (profile) Cholesky of
+//! [`tendon_core::linalg::envelope`].
 //!
 //! Every column of Ḡ touches at most [`MAX_BLOCKS`] bodies (a connection two, a tendon the
 //! phalanges it crosses), so Ḡ K̄ Ḡᵀ couples body a and body b only when some column touches
@@ -12,26 +13,10 @@
 //! is about 1/6 of the dense factorization's work. The factorization runs by 6 × 6 body blocks.
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
-use tendon_core::kernels::{Fused, MulAdd, Plain, dot, simd_available, with_simd};
-
-/// Evaluates `$whole` with the lane count `$nrhs` as the constant `N` when it is a multiple
-/// of four up to 32 (the right-hand sides of a row then fit in registers), `$each` otherwise.
-/// Used inside `#[inline(always)]` functions run by [`with_simd`] (a closure with more in it
-/// than one call is not always inlined into the AVX2/FMA function).
-macro_rules! lanes {
-    ($nrhs:expr, |$n:ident| $whole:expr, $each:expr) => {
-        lanes!(@arms $nrhs, $n, $whole, $each; 4 8 12 16 20 24 28 32)
-    };
-    (@arms $nrhs:expr, $n:ident, $whole:expr, $each:expr; $($k:literal)*) => {
-        match $nrhs {
-            $($k => {
-                const $n: usize = $k;
-                $whole
-            })*
-            _ => $each,
-        }
-    };
-}
+use std::ops::{Deref, DerefMut};
+use tendon_core::lanes;
+use tendon_core::linalg::envelope;
+use tendon_core::linalg::kernels::{Fused, MulAdd, Plain, simd_available, with_simd};
 
 /// Most bodies one column of Ḡ touches.
 pub const MAX_BLOCKS: usize = 4;
@@ -199,15 +184,23 @@ impl SparseGbar {
     }
 }
 
-/// A symmetric positive definite matrix with a fixed envelope, factored in place as L Lᵀ.
+/// Ḡ K̄ Ḡᵀ (and M + h D + h² K) in the envelope of the hand's bodies: the generic envelope
+/// Cholesky of [`tendon_core::linalg::envelope`] (reached through `Deref`: `factor`, `solve`,
+/// `solve_many`, `get`) with the assembly from body-block columns of Ḡ.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Envelope {
-    n: usize,
-    first: Vec<usize>,
-    /// Row-major lower triangle (entries left of `first[i]` unused).
-    a: Vec<f64>,
-    /// Whether the AVX2/FMA kernels run ([`tendon_core::kernels::simd_available`]).
-    simd: bool,
+pub struct Envelope(envelope::Envelope);
+
+impl Deref for Envelope {
+    type Target = envelope::Envelope;
+    fn deref(&self) -> &Self::Target {
+        &self.0
+    }
+}
+
+impl DerefMut for Envelope {
+    fn deref_mut(&mut self) -> &mut Self::Target {
+        &mut self.0
+    }
 }
 
 impl Envelope {
@@ -222,26 +215,18 @@ impl Envelope {
                 }
             }
         }
-        let n = 6 * bodies;
-        Envelope {
-            n,
-            first: (0..n).map(|i| 6 * low[i / 6]).collect(),
-            a: vec![0.0; n * n],
-            simd: simd_available(),
-        }
-    }
-
-    /// Dimension.
-    pub fn dim(&self) -> usize {
-        self.n
+        Envelope(envelope::Envelope::new(
+            (0..6 * bodies).map(|i| 6 * low[i / 6]).collect(),
+        ))
     }
 
     /// Zeroes the matrix (every row through the end of its diagonal block, which
     /// [`Envelope::add_outers`] fills whole).
     pub fn clear(&mut self) {
-        for i in 0..self.n {
-            let end = 6 * (i / 6) + 6;
-            self.a[i * self.n + self.first[i]..i * self.n + end].fill(0.0);
+        let n = self.0.dim();
+        for i in 0..n {
+            let (start, end) = (self.0.first()[i], 6 * (i / 6) + 6);
+            self.0.storage_mut()[i * n + start..i * n + end].fill(0.0);
         }
     }
 
@@ -266,8 +251,9 @@ impl Envelope {
                 start = end;
             }
         }
-        let (n, a) = (self.n, self.a.as_mut_slice());
-        if self.simd {
+        let (n, simd) = (self.0.dim(), self.0.simd());
+        let a = self.0.storage_mut();
+        if simd {
             with_simd(
                 #[inline(always)]
                 || all::<Fused>(n, a, cols, weights),
@@ -279,64 +265,15 @@ impl Envelope {
 
     /// Adds the mass block blkdiag(m I, J) of body `b`.
     pub fn add_mass(&mut self, b: usize, m: f64, j: &Matrix3<f64>) {
+        let n = self.0.dim();
+        let a = self.0.storage_mut();
         for r in 0..3 {
             let i = 6 * b + r;
-            self.a[i * self.n + i] += m;
+            a[i * n + i] += m;
             for c in 0..=r {
                 let (ii, jj) = (6 * b + 3 + r, 6 * b + 3 + c);
-                self.a[ii * self.n + jj] += j[(r, c)];
+                a[ii * n + jj] += j[(r, c)];
             }
-        }
-    }
-
-    /// Entry (i, j) of the lower triangle as assembled (before [`Envelope::factor`]).
-    pub fn get(&self, i: usize, j: usize) -> f64 {
-        let (i, j) = if j > i { (j, i) } else { (i, j) };
-        if j < self.first[i] {
-            0.0
-        } else {
-            self.a[i * self.n + j]
-        }
-    }
-
-    /// Factors in place; `false` when the matrix is not positive definite.
-    pub fn factor(&mut self) -> bool {
-        let (n, first, a) = (self.n, &self.first, &mut self.a);
-        if self.simd {
-            with_simd(
-                #[inline(always)]
-                || factor_envelope::<Fused>(n, first, a),
-            )
-        } else {
-            factor_envelope::<Plain>(n, first, a)
-        }
-    }
-
-    /// Solves A X = B in place for `nrhs` right-hand sides stored row by row (`x[i * nrhs + r]`
-    /// is row i of column r), after [`Envelope::factor`]; the inner loops run over the
-    /// right-hand sides.
-    pub fn solve_many(&self, x: &mut [f64], nrhs: usize) {
-        let (n, first, a) = (self.n, self.first.as_slice(), self.a.as_slice());
-        if self.simd {
-            with_simd(
-                #[inline(always)]
-                || solve_lanes::<Fused>(n, first, a, x, nrhs),
-            );
-        } else {
-            solve_lanes::<Plain>(n, first, a, x, nrhs);
-        }
-    }
-
-    /// Solves A x = b in place (after [`Envelope::factor`]).
-    pub fn solve(&self, x: &mut [f64]) {
-        let (n, first, a) = (self.n, self.first.as_slice(), self.a.as_slice());
-        if self.simd {
-            with_simd(
-                #[inline(always)]
-                || solve_one::<Fused>(n, first, a, x),
-            );
-        } else {
-            solve_one::<Plain>(n, first, a, x);
         }
     }
 }
@@ -380,239 +317,6 @@ fn add_outer_run<M: MulAdd>(n: usize, a: &mut [f64], run: &[Column], weights: &[
                 for (e, &y) in row.iter_mut().zip(br) {
                     *e += y;
                 }
-            }
-        }
-    }
-}
-
-/// A 6 × 6 block (one body's coordinates against another's), row-major.
-type Block = [[f64; 6]; 6];
-
-/// Copies block (`bi`, `bj`) of the row-major n × n matrix `a` into `m`.
-#[inline(always)]
-fn load(a: &[f64], n: usize, bi: usize, bj: usize, m: &mut Block) {
-    for (r, row) in m.iter_mut().enumerate() {
-        let src = &a[(6 * bi + r) * n + 6 * bj..][..6];
-        for (d, v) in row.iter_mut().zip(src) {
-            *d = *v;
-        }
-    }
-}
-
-/// Writes block (`bi`, `bj`); of a diagonal block only the lower triangle.
-#[inline(always)]
-fn store(a: &mut [f64], n: usize, bi: usize, bj: usize, m: &Block) {
-    for (r, row) in m.iter().enumerate() {
-        let width = if bi == bj { r + 1 } else { 6 };
-        let dst = &mut a[(6 * bi + r) * n + 6 * bj..][..width];
-        for (d, v) in dst.iter_mut().zip(row) {
-            *d = *v;
-        }
-    }
-}
-
-/// t −= X Yᵀ for the blocks X = (`bi`, `bk`) and Y = (`bj`, `bk`) of `a`: Yᵀ by rows, then
-/// rank-one updates t −= X[:, k] Yᵀ[k, :], each row of t a register pair over the six k.
-#[inline(always)]
-fn sub_mul_t<M: MulAdd>(t: &mut Block, a: &[f64], n: usize, (bi, bj, bk): (usize, usize, usize)) {
-    let mut yt = [[0.0; 6]; 6];
-    for c in 0..6 {
-        let y = &a[(6 * bj + c) * n + 6 * bk..][..6];
-        for k in 0..6 {
-            yt[k][c] = y[k];
-        }
-    }
-    for (r, tr) in t.iter_mut().enumerate() {
-        let x = &a[(6 * bi + r) * n + 6 * bk..][..6];
-        let mut acc = *tr;
-        for k in 0..6 {
-            for c in 0..6 {
-                acc[c] = M::mul_add(-x[k], yt[k][c], acc[c]);
-            }
-        }
-        *tr = acc;
-    }
-}
-
-/// The envelope Cholesky of [`Envelope::factor`] (`a` row-major n × n, row i from `first[i]`,
-/// which is a multiple of six) by 6 × 6 blocks, one per pair of bodies (block Cholesky–Crout):
-/// for block column J, L_JJ = chol(A_JJ − Σ_K L_JK L_JKᵀ) and, for every block row I below
-/// whose envelope reaches J, L_IJ = (A_IJ − Σ_K L_IK L_JKᵀ) L_JJ⁻ᵀ by substitution, K running
-/// over the blocks inside both envelopes. The element operations are those of the scalar
-/// column-by-column Cholesky in another order; whole blocks keep the inner loops at fixed
-/// length six (unrolled, in registers) instead of the many short inner products of the scalar
-/// form, whose loop overhead dominated.
-#[inline(always)]
-fn factor_envelope<M: MulAdd>(n: usize, first: &[usize], a: &mut [f64]) -> bool {
-    let nb = n / 6;
-    let low = |b: usize| first[6 * b] / 6;
-    for j in 0..nb {
-        let lj = low(j);
-        let mut s = [[0.0; 6]; 6];
-        load(a, n, j, j, &mut s);
-        for k in lj..j {
-            sub_mul_t::<M>(&mut s, a, n, (j, j, k));
-        }
-        let mut inv = [0.0; 6];
-        for c in 0..6 {
-            let mut d = s[c][c];
-            for v in &s[c][..c] {
-                d = M::mul_add(-v, *v, d);
-            }
-            if !(d > 0.0 && d.is_finite()) {
-                return false;
-            }
-            s[c][c] = d.sqrt();
-            inv[c] = 1.0 / s[c][c];
-            let sc = s[c];
-            for sr in s.iter_mut().skip(c + 1) {
-                let mut v = sr[c];
-                for (x, y) in sr[..c].iter().zip(&sc[..c]) {
-                    v = M::mul_add(-x, *y, v);
-                }
-                sr[c] = v * inv[c];
-            }
-        }
-        store(a, n, j, j, &s);
-        for i in j + 1..nb {
-            let li = low(i);
-            if li > j {
-                continue;
-            }
-            let mut t = [[0.0; 6]; 6];
-            load(a, n, i, j, &mut t);
-            for k in li.max(lj)..j {
-                sub_mul_t::<M>(&mut t, a, n, (i, j, k));
-            }
-            // T L_JJ⁻ᵀ column by column on the columns of T (rows of its transpose):
-            // col_c = (col_c − Σ_{c'<c} L_cc' col_c') / L_cc.
-            let mut tt = [[0.0; 6]; 6];
-            for (r, tr) in t.iter().enumerate() {
-                for (c, v) in tr.iter().enumerate() {
-                    tt[c][r] = *v;
-                }
-            }
-            for c in 0..6 {
-                for cp in 0..c {
-                    let (l, prev) = (s[c][cp], tt[cp]);
-                    for (e, p) in tt[c].iter_mut().zip(&prev) {
-                        *e = M::mul_add(-l, *p, *e);
-                    }
-                }
-                for e in tt[c].iter_mut() {
-                    *e *= inv[c];
-                }
-            }
-            for (r, tr) in t.iter_mut().enumerate() {
-                for (c, v) in tr.iter_mut().enumerate() {
-                    *v = tt[c][r];
-                }
-            }
-            store(a, n, i, j, &t);
-        }
-    }
-    true
-}
-
-/// Both substitutions of [`Envelope::solve`], for one right-hand side: the gather form with
-/// [`tendon_core::kernels::dot`]'s four partial sums (cheaper than the one-lane
-/// [`forward`]/[`backward`] of [`Envelope::solve_many`]; instruction counts in
-/// `benches/README.md`).
-#[inline(always)]
-fn solve_one<M: MulAdd>(n: usize, first: &[usize], a: &[f64], x: &mut [f64]) {
-    for i in 0..n {
-        let fi = first[i];
-        let s = dot::<M>(&a[i * n + fi..i * n + i], &x[fi..i]);
-        x[i] = (x[i] - s) / a[i * n + i];
-    }
-    for i in (0..n).rev() {
-        x[i] /= a[i * n + i];
-        let xi = x[i];
-        let fi = first[i];
-        for (xk, l) in x[fi..i].iter_mut().zip(&a[i * n + fi..i * n + i]) {
-            *xk = M::mul_add(-l, xi, *xk);
-        }
-    }
-}
-
-/// Both substitutions of [`Envelope::solve_many`], dispatched on the lane count.
-#[inline(always)]
-fn solve_lanes<M: MulAdd>(n: usize, first: &[usize], a: &[f64], x: &mut [f64], nrhs: usize) {
-    lanes!(
-        nrhs,
-        |N| forward::<M, N>(n, first, a, x, N, 0),
-        (0..nrhs).for_each(|c| forward::<M, 1>(n, first, a, x, nrhs, c))
-    );
-    lanes!(
-        nrhs,
-        |N| backward::<M, N>(n, first, a, x, N, 0),
-        (0..nrhs).for_each(|c| backward::<M, 1>(n, first, a, x, nrhs, c))
-    );
-}
-
-/// Lanes [c, c + W) of the forward substitution L Y = B of [`Envelope::solve_many`] (rows
-/// of `stride` lanes), in gather form: y_i = (b_i − Σ_{k<i} L_ik y_k) / L_ii with the sums in
-/// registers, two sets (alternate k) so that consecutive fused multiply-adds do not wait for
-/// each other.
-#[inline(always)]
-fn forward<M: MulAdd, const W: usize>(
-    n: usize,
-    first: &[usize],
-    a: &[f64],
-    x: &mut [f64],
-    stride: usize,
-    c: usize,
-) {
-    for i in 0..n {
-        let fi = first[i];
-        let row = &a[i * n + fi..i * n + i];
-        let (mut s0, mut s1) = ([0.0; W], [0.0; W]);
-        let pairs = row.chunks_exact(2);
-        if let [l] = pairs.remainder() {
-            let xk = &x[(i - 1) * stride + c..][..W];
-            for r in 0..W {
-                s0[r] = M::mul_add(*l, xk[r], s0[r]);
-            }
-        }
-        for (p, l) in pairs.enumerate() {
-            let k = fi + 2 * p;
-            let x0 = &x[k * stride + c..][..W];
-            let x1 = &x[(k + 1) * stride + c..][..W];
-            for r in 0..W {
-                s0[r] = M::mul_add(l[0], x0[r], s0[r]);
-                s1[r] = M::mul_add(l[1], x1[r], s1[r]);
-            }
-        }
-        let d = 1.0 / a[i * n + i];
-        for (r, t) in x[i * stride + c..][..W].iter_mut().enumerate() {
-            *t = (*t - (s0[r] + s1[r])) * d;
-        }
-    }
-}
-
-/// Lanes [c, c + W) of the backward substitution Lᵀ X = Y of [`Envelope::solve_many`]: x_i
-/// is final once the rows below have been subtracted; it is then scattered into the rows
-/// above (held in registers meanwhile).
-#[inline(always)]
-fn backward<M: MulAdd, const W: usize>(
-    n: usize,
-    first: &[usize],
-    a: &[f64],
-    x: &mut [f64],
-    stride: usize,
-    c: usize,
-) {
-    for i in (0..n).rev() {
-        let fi = first[i];
-        let d = 1.0 / a[i * n + i];
-        let mut xi = [0.0; W];
-        for (v, t) in xi.iter_mut().zip(&mut x[i * stride + c..][..W]) {
-            *t *= d;
-            *v = *t;
-        }
-        for (k, &l) in (fi..i).zip(&a[i * n + fi..i * n + i]) {
-            for (t, v) in x[k * stride + c..][..W].iter_mut().zip(&xi) {
-                *t = M::mul_add(-l, *v, *t);
             }
         }
     }
@@ -727,7 +431,7 @@ mod tests {
             }
             // The path without fused multiply-adds, for comparison below.
             let mut plain = env.clone();
-            plain.simd = false;
+            plain.set_simd(false);
             prop_assert!(env.factor());
             prop_assert!(plain.factor());
             let mut x = b.clone();

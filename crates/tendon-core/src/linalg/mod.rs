@@ -1,7 +1,15 @@
-//! Linear algebra shared by the analysis modules (as Clarabel.rs keeps `algebra/` apart from
-//! `solver/`): rank decisions by SVD with the crate's one rank-tolerance rule ([`mod@rank`]) and the
-//! equilibration of a matrix by row and column scaling ([`scaling`]).
+//! The workspace's one home for generic linear algebra (as Clarabel.rs keeps `algebra/` apart
+//! from `solver/`): rank decisions by SVD with the one rank-tolerance rule ([`mod@rank`]), the
+//! equilibration of a matrix by row and column scaling ([`scaling`]), the dense Cholesky of
+//! the tension optimizer's Newton step ([`cholesky`]), the envelope Cholesky of the
+//! simulation's Ḡ K̄ Ḡᵀ ([`envelope`]), the block-tridiagonal Cholesky of its reference
+//! ([`blocktri`]), and the small SIMD kernels with their AVX2/FMA dispatch that all of them
+//! run on ([`kernels`]).
 
+pub mod blocktri;
+pub mod cholesky;
+pub mod envelope;
+pub mod kernels;
 pub mod rank;
 pub mod scaling;
 

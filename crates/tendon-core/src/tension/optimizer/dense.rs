@@ -1,49 +1,7 @@
 //! Small dense kernels of the Newton iteration on E stored row by row (`et` = Eᵀ column-major):
 //! Cholesky factor and solve, the Gram product of the Hessian, E v and Eᵀ g.
 
-use crate::kernels::{Fused, MulAdd, Plain, axpy, dot, with_simd};
-
-/// Cholesky factor L of `a + shift·I`, reading the lower triangle of the column-major `a`
-/// (`a[j*n + i]` = A[i][j], i ≥ j) and writing L row-major (`l[i*n + k]` = L[i][k], k ≤ i) so
-/// that every inner product runs over contiguous memory. Column by column (Cholesky–Crout):
-/// the entries below a diagonal are independent of each other, so their inner products overlap
-/// in the pipeline instead of forming one chain as a row-by-row order would. False when the
-/// matrix is not numerically positive definite.
-#[inline(always)]
-pub(super) fn cholesky_lower<M: MulAdd>(a: &[f64], l: &mut [f64], n: usize, shift: f64) -> bool {
-    for j in 0..n {
-        let rj = &l[j * n..j * n + j];
-        let s = a[j * n + j] - dot::<M>(rj, rj) + shift;
-        if !(s > 0.0 && s.is_finite()) {
-            return false;
-        }
-        let d = s.sqrt();
-        l[j * n + j] = d;
-        for i in j + 1..n {
-            let (top, bottom) = l.split_at_mut(i * n);
-            let s = a[j * n + i] - dot::<M>(&bottom[..j], &top[j * n..j * n + j]);
-            bottom[j] = s / d;
-        }
-    }
-    true
-}
-
-/// Solves L Lᵀ x = b in place (`x` holds b on entry): L z = b forward, Lᵀ x = z backward; L
-/// row-major as written by [`cholesky_lower`], `l[i*n + k]` = L[i][k].
-#[inline(always)]
-pub(super) fn cholesky_solve<M: MulAdd>(l: &[f64], n: usize, x: &mut [f64]) {
-    for i in 0..n {
-        let s = x[i] - dot::<M>(&l[i * n..i * n + i], &x[..i]);
-        x[i] = s / l[i * n + i];
-    }
-    for i in (0..n).rev() {
-        let xi = x[i] / l[i * n + i];
-        x[i] = xi;
-        for (z, lik) in x[..i].iter_mut().zip(&l[i * n..i * n + i]) {
-            *z = M::mul_add(-lik, xi, *z);
-        }
-    }
-}
+use crate::linalg::kernels::{Fused, MulAdd, Plain, axpy, dot, with_simd};
 
 /// `H = Σ_r E[rows[r], :]ᵀ terms[r]` (row r of `terms` at `terms[r*e..(r+1)*e]`), written to
 /// the lower triangle of the column-major `h` (`h[j*e + i]` = H[i][j], i ≥ j; a few entries

@@ -31,7 +31,7 @@ use super::barrier::Barrier;
 use super::constraints::{Contact, Tendon};
 use super::layout::{ConstraintRef, ProblemLayout};
 use crate::error::{Result, TendonError};
-use crate::kernels::simd_available;
+use crate::linalg::kernels::simd_available;
 use crate::model::ForceDistribution;
 use nalgebra::{DMatrix, DMatrixView};
 use start::central_target;

@@ -2,8 +2,9 @@
 //! gradient and Hessian assembly of (30), and the Cholesky factor with a Levenberg shift.
 
 use super::TensionOptimizer;
-use super::dense::{cholesky_lower, cholesky_solve, gram_lower, mul_e, mul_et};
-use crate::kernels::{Fused, Plain, axpy, dot, with_simd};
+use super::dense::{gram_lower, mul_e, mul_et};
+use crate::linalg::cholesky::{cholesky_lower, cholesky_solve};
+use crate::linalg::kernels::{Fused, Plain, axpy, dot, with_simd};
 use crate::tension::constraints::MAX_LOCAL;
 
 impl TensionOptimizer {

@@ -3,7 +3,7 @@
 
 use super::TensionOptimizer;
 use super::dense::gram_lower;
-use crate::kernels::{Plain, axpy};
+use crate::linalg::kernels::{Plain, axpy};
 use crate::tension::layout::ProblemLayout;
 
 impl TensionOptimizer {

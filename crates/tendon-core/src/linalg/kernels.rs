@@ -1,6 +1,9 @@
-//! Small dense kernels shared by the real-time solvers (the tension optimizer here and the
-//! envelope Cholesky of `tendon-sim`): inner products with independent partial sums, and a switch
-//! that runs a closure compiled for AVX2 and FMA when the CPU has them.
+//! Small dense kernels shared by the real-time solvers (the tension optimizer, the dense and
+//! envelope Cholesky of [`super::cholesky`] and [`super::envelope`], the products of the
+//! simulation's Ḡ in `tendon-sim`): inner products with independent partial sums, the
+//! multiply-add of each path, a switch that runs a closure compiled for AVX2 and FMA when the
+//! CPU has them, and the lane-count dispatch [`crate::lanes!`] of kernels over several
+//! right-hand sides.
 
 /// Σ aᵢbᵢ over the shorter length, with four independent partial sums: a single running sum
 /// is bound by the latency of the floating-point add (one term per four cycles or so), which made
@@ -95,4 +98,24 @@ pub fn simd_available() -> bool {
     {
         false
     }
+}
+
+/// Evaluates `$whole` with the lane count `$nrhs` as the constant `N` when it is a multiple
+/// of four up to 32 (the right-hand sides of a row then fit in registers), `$each` otherwise.
+/// Used inside `#[inline(always)]` functions run by [`linalg::kernels::with_simd`](crate::linalg::kernels::with_simd) (a closure with more in it
+/// than one call is not always inlined into the AVX2/FMA function).
+#[macro_export]
+macro_rules! lanes {
+    ($nrhs:expr, |$n:ident| $whole:expr, $each:expr) => {
+        $crate::lanes!(@arms $nrhs, $n, $whole, $each; 4 8 12 16 20 24 28 32)
+    };
+    (@arms $nrhs:expr, $n:ident, $whole:expr, $each:expr; $($k:literal)*) => {
+        match $nrhs {
+            $($k => {
+                const $n: usize = $k;
+                $whole
+            })*
+            _ => $each,
+        }
+    };
 }

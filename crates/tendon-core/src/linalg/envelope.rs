@@ -1,0 +1,434 @@
+//! A symmetric positive definite matrix with a fixed envelope (profile), factored in place as
+//! L Lᵀ by 6 × 6 blocks, and its solves for one or many right-hand sides.
+//!
+//! Row i of the matrix is zero left of `first[i]`; `first` is constant over each block of
+//! [`BLOCK`] rows and a multiple of [`BLOCK`] (the blocks are the six coordinates of a rigid
+//! body in `tendon-sim`, whose Ḡ K̄ Ḡᵀ of (21) and dynamics matrix M + h D + h² K are assembled
+//! into it). The Cholesky factor keeps that envelope (no fill outside it), so a matrix with
+//! dense diagonal blocks coupled only through a few rows costs a fraction of the dense
+//! factorization. Every kernel has the AVX2/FMA path of [`super::kernels::with_simd`] and the
+//! plain one.
+
+use super::kernels::{Fused, MulAdd, Plain, dot, simd_available, with_simd};
+use crate::lanes;
+
+/// Rows per block of the envelope (the coordinates of one rigid body).
+pub const BLOCK: usize = 6;
+
+/// A symmetric positive definite matrix with a fixed envelope, factored in place as L Lᵀ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Envelope {
+    n: usize,
+    first: Vec<usize>,
+    /// Row-major lower triangle (entries left of `first[i]` unused).
+    a: Vec<f64>,
+    /// Whether the AVX2/FMA kernels run ([`simd_available`]).
+    simd: bool,
+}
+
+impl Envelope {
+    /// The zero matrix whose row i starts at column `first[i]` (its dimension is
+    /// `first.len()`).
+    ///
+    /// # Panics
+    /// When the dimension is not a multiple of [`BLOCK`] or `first` is not a multiple of
+    /// [`BLOCK`], constant over each block and at most the block's first row (an invariant of
+    /// the caller's sparsity pattern).
+    pub fn new(first: Vec<usize>) -> Self {
+        let n = first.len();
+        assert!(
+            n.is_multiple_of(BLOCK),
+            "envelope dimension {n} is not whole blocks"
+        );
+        for (i, &f) in first.iter().enumerate() {
+            let start = BLOCK * (i / BLOCK);
+            assert!(
+                f.is_multiple_of(BLOCK) && f <= start && f == first[start],
+                "envelope row {i} starts at {f}"
+            );
+        }
+        Envelope {
+            n,
+            first,
+            a: vec![0.0; n * n],
+            simd: simd_available(),
+        }
+    }
+
+    /// Dimension.
+    #[inline]
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// The first column of every row's envelope.
+    #[inline]
+    pub fn first(&self) -> &[usize] {
+        &self.first
+    }
+
+    /// The row-major n × n storage, to assemble the lower triangle (row i from `first[i]`
+    /// through its diagonal; entries outside are never read).
+    #[inline]
+    pub fn storage_mut(&mut self) -> &mut [f64] {
+        &mut self.a
+    }
+
+    /// Whether the AVX2/FMA kernels run.
+    #[inline]
+    pub fn simd(&self) -> bool {
+        self.simd
+    }
+
+    /// Turns the AVX2/FMA kernels off (`false`) or back on where the CPU has them (`true`):
+    /// the plain path, for comparisons.
+    pub fn set_simd(&mut self, on: bool) {
+        self.simd = on && simd_available();
+    }
+
+    /// Entry (i, j) of the lower triangle (of the matrix as assembled, or of L after
+    /// [`Envelope::factor`]).
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        let (i, j) = if j > i { (j, i) } else { (i, j) };
+        if j < self.first[i] {
+            0.0
+        } else {
+            self.a[i * self.n + j]
+        }
+    }
+
+    /// Factors in place; `false` when the matrix is not positive definite.
+    pub fn factor(&mut self) -> bool {
+        let (n, first, a) = (self.n, &self.first, &mut self.a);
+        if self.simd {
+            with_simd(
+                #[inline(always)]
+                || factor_envelope::<Fused>(n, first, a),
+            )
+        } else {
+            factor_envelope::<Plain>(n, first, a)
+        }
+    }
+
+    /// Solves A X = B in place for `nrhs` right-hand sides stored row by row (`x[i * nrhs + r]`
+    /// is row i of column r), after [`Envelope::factor`]; the inner loops run over the
+    /// right-hand sides.
+    pub fn solve_many(&self, x: &mut [f64], nrhs: usize) {
+        let (n, first, a) = (self.n, self.first.as_slice(), self.a.as_slice());
+        if self.simd {
+            with_simd(
+                #[inline(always)]
+                || solve_lanes::<Fused>(n, first, a, x, nrhs),
+            );
+        } else {
+            solve_lanes::<Plain>(n, first, a, x, nrhs);
+        }
+    }
+
+    /// Solves A x = b in place (after [`Envelope::factor`]).
+    pub fn solve(&self, x: &mut [f64]) {
+        let (n, first, a) = (self.n, self.first.as_slice(), self.a.as_slice());
+        if self.simd {
+            with_simd(
+                #[inline(always)]
+                || solve_one::<Fused>(n, first, a, x),
+            );
+        } else {
+            solve_one::<Plain>(n, first, a, x);
+        }
+    }
+}
+
+/// A 6 × 6 block (one body's coordinates against another's), row-major.
+type Block = [[f64; 6]; 6];
+
+/// Copies block (`bi`, `bj`) of the row-major n × n matrix `a` into `m`.
+#[inline(always)]
+fn load(a: &[f64], n: usize, bi: usize, bj: usize, m: &mut Block) {
+    for (r, row) in m.iter_mut().enumerate() {
+        let src = &a[(6 * bi + r) * n + 6 * bj..][..6];
+        for (d, v) in row.iter_mut().zip(src) {
+            *d = *v;
+        }
+    }
+}
+
+/// Writes block (`bi`, `bj`); of a diagonal block only the lower triangle.
+#[inline(always)]
+fn store(a: &mut [f64], n: usize, bi: usize, bj: usize, m: &Block) {
+    for (r, row) in m.iter().enumerate() {
+        let width = if bi == bj { r + 1 } else { 6 };
+        let dst = &mut a[(6 * bi + r) * n + 6 * bj..][..width];
+        for (d, v) in dst.iter_mut().zip(row) {
+            *d = *v;
+        }
+    }
+}
+
+/// t −= X Yᵀ for the blocks X = (`bi`, `bk`) and Y = (`bj`, `bk`) of `a`: Yᵀ by rows, then
+/// rank-one updates t −= X[:, k] Yᵀ[k, :], each row of t a register pair over the six k.
+#[inline(always)]
+fn sub_mul_t<M: MulAdd>(t: &mut Block, a: &[f64], n: usize, (bi, bj, bk): (usize, usize, usize)) {
+    let mut yt = [[0.0; 6]; 6];
+    for c in 0..6 {
+        let y = &a[(6 * bj + c) * n + 6 * bk..][..6];
+        for k in 0..6 {
+            yt[k][c] = y[k];
+        }
+    }
+    for (r, tr) in t.iter_mut().enumerate() {
+        let x = &a[(6 * bi + r) * n + 6 * bk..][..6];
+        let mut acc = *tr;
+        for k in 0..6 {
+            for c in 0..6 {
+                acc[c] = M::mul_add(-x[k], yt[k][c], acc[c]);
+            }
+        }
+        *tr = acc;
+    }
+}
+
+/// The envelope Cholesky of [`Envelope::factor`] (`a` row-major n × n, row i from `first[i]`,
+/// which is a multiple of six) by 6 × 6 blocks, one per pair of bodies (block Cholesky–Crout):
+/// for block column J, L_JJ = chol(A_JJ − Σ_K L_JK L_JKᵀ) and, for every block row I below
+/// whose envelope reaches J, L_IJ = (A_IJ − Σ_K L_IK L_JKᵀ) L_JJ⁻ᵀ by substitution, K running
+/// over the blocks inside both envelopes. The element operations are those of the scalar
+/// column-by-column Cholesky in another order; whole blocks keep the inner loops at fixed
+/// length six (unrolled, in registers) instead of the many short inner products of the scalar
+/// form, whose loop overhead dominated.
+#[inline(always)]
+fn factor_envelope<M: MulAdd>(n: usize, first: &[usize], a: &mut [f64]) -> bool {
+    let nb = n / 6;
+    let low = |b: usize| first[6 * b] / 6;
+    for j in 0..nb {
+        let lj = low(j);
+        let mut s = [[0.0; 6]; 6];
+        load(a, n, j, j, &mut s);
+        for k in lj..j {
+            sub_mul_t::<M>(&mut s, a, n, (j, j, k));
+        }
+        let mut inv = [0.0; 6];
+        for c in 0..6 {
+            let mut d = s[c][c];
+            for v in &s[c][..c] {
+                d = M::mul_add(-v, *v, d);
+            }
+            if !(d > 0.0 && d.is_finite()) {
+                return false;
+            }
+            s[c][c] = d.sqrt();
+            inv[c] = 1.0 / s[c][c];
+            let sc = s[c];
+            for sr in s.iter_mut().skip(c + 1) {
+                let mut v = sr[c];
+                for (x, y) in sr[..c].iter().zip(&sc[..c]) {
+                    v = M::mul_add(-x, *y, v);
+                }
+                sr[c] = v * inv[c];
+            }
+        }
+        store(a, n, j, j, &s);
+        for i in j + 1..nb {
+            let li = low(i);
+            if li > j {
+                continue;
+            }
+            let mut t = [[0.0; 6]; 6];
+            load(a, n, i, j, &mut t);
+            for k in li.max(lj)..j {
+                sub_mul_t::<M>(&mut t, a, n, (i, j, k));
+            }
+            // T L_JJ⁻ᵀ column by column on the columns of T (rows of its transpose):
+            // col_c = (col_c − Σ_{c'<c} L_cc' col_c') / L_cc.
+            let mut tt = [[0.0; 6]; 6];
+            for (r, tr) in t.iter().enumerate() {
+                for (c, v) in tr.iter().enumerate() {
+                    tt[c][r] = *v;
+                }
+            }
+            for c in 0..6 {
+                for cp in 0..c {
+                    let (l, prev) = (s[c][cp], tt[cp]);
+                    for (e, p) in tt[c].iter_mut().zip(&prev) {
+                        *e = M::mul_add(-l, *p, *e);
+                    }
+                }
+                for e in tt[c].iter_mut() {
+                    *e *= inv[c];
+                }
+            }
+            for (r, tr) in t.iter_mut().enumerate() {
+                for (c, v) in tr.iter_mut().enumerate() {
+                    *v = tt[c][r];
+                }
+            }
+            store(a, n, i, j, &t);
+        }
+    }
+    true
+}
+
+/// Both substitutions of [`Envelope::solve`], for one right-hand side: the gather form with
+/// [`dot`]'s four partial sums (cheaper than the one-lane
+/// [`forward`]/[`backward`] of [`Envelope::solve_many`]; instruction counts in
+/// `benches/README.md`).
+#[inline(always)]
+fn solve_one<M: MulAdd>(n: usize, first: &[usize], a: &[f64], x: &mut [f64]) {
+    for i in 0..n {
+        let fi = first[i];
+        let s = dot::<M>(&a[i * n + fi..i * n + i], &x[fi..i]);
+        x[i] = (x[i] - s) / a[i * n + i];
+    }
+    for i in (0..n).rev() {
+        x[i] /= a[i * n + i];
+        let xi = x[i];
+        let fi = first[i];
+        for (xk, l) in x[fi..i].iter_mut().zip(&a[i * n + fi..i * n + i]) {
+            *xk = M::mul_add(-l, xi, *xk);
+        }
+    }
+}
+
+/// Both substitutions of [`Envelope::solve_many`], dispatched on the lane count.
+#[inline(always)]
+fn solve_lanes<M: MulAdd>(n: usize, first: &[usize], a: &[f64], x: &mut [f64], nrhs: usize) {
+    lanes!(
+        nrhs,
+        |N| forward::<M, N>(n, first, a, x, N, 0),
+        (0..nrhs).for_each(|c| forward::<M, 1>(n, first, a, x, nrhs, c))
+    );
+    lanes!(
+        nrhs,
+        |N| backward::<M, N>(n, first, a, x, N, 0),
+        (0..nrhs).for_each(|c| backward::<M, 1>(n, first, a, x, nrhs, c))
+    );
+}
+
+/// Lanes [c, c + W) of the forward substitution L Y = B of [`Envelope::solve_many`] (rows
+/// of `stride` lanes), in gather form: y_i = (b_i − Σ_{k<i} L_ik y_k) / L_ii with the sums in
+/// registers, two sets (alternate k) so that consecutive fused multiply-adds do not wait for
+/// each other.
+#[inline(always)]
+fn forward<M: MulAdd, const W: usize>(
+    n: usize,
+    first: &[usize],
+    a: &[f64],
+    x: &mut [f64],
+    stride: usize,
+    c: usize,
+) {
+    for i in 0..n {
+        let fi = first[i];
+        let row = &a[i * n + fi..i * n + i];
+        let (mut s0, mut s1) = ([0.0; W], [0.0; W]);
+        let pairs = row.chunks_exact(2);
+        if let [l] = pairs.remainder() {
+            let xk = &x[(i - 1) * stride + c..][..W];
+            for r in 0..W {
+                s0[r] = M::mul_add(*l, xk[r], s0[r]);
+            }
+        }
+        for (p, l) in pairs.enumerate() {
+            let k = fi + 2 * p;
+            let x0 = &x[k * stride + c..][..W];
+            let x1 = &x[(k + 1) * stride + c..][..W];
+            for r in 0..W {
+                s0[r] = M::mul_add(l[0], x0[r], s0[r]);
+                s1[r] = M::mul_add(l[1], x1[r], s1[r]);
+            }
+        }
+        let d = 1.0 / a[i * n + i];
+        for (r, t) in x[i * stride + c..][..W].iter_mut().enumerate() {
+            *t = (*t - (s0[r] + s1[r])) * d;
+        }
+    }
+}
+
+/// Lanes [c, c + W) of the backward substitution Lᵀ X = Y of [`Envelope::solve_many`]: x_i
+/// is final once the rows below have been subtracted; it is then scattered into the rows
+/// above (held in registers meanwhile).
+#[inline(always)]
+fn backward<M: MulAdd, const W: usize>(
+    n: usize,
+    first: &[usize],
+    a: &[f64],
+    x: &mut [f64],
+    stride: usize,
+    c: usize,
+) {
+    for i in (0..n).rev() {
+        let fi = first[i];
+        let d = 1.0 / a[i * n + i];
+        let mut xi = [0.0; W];
+        for (v, t) in xi.iter_mut().zip(&mut x[i * stride + c..][..W]) {
+            *t *= d;
+            *v = *t;
+        }
+        for (k, &l) in (fi..i).zip(&a[i * n + fi..i * n + i]) {
+            for (t, v) in x[k * stride + c..][..W].iter_mut().zip(&xi) {
+                *t = M::mul_add(-l, *v, *t);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    /// Two dense 6 × 6 blocks coupled only through a third: the envelope factor and solves
+    /// against nalgebra's dense Cholesky, on both paths.
+    #[test]
+    fn matches_the_dense_cholesky() {
+        let n = 18;
+        let first: Vec<usize> = (0..n)
+            .map(|i| if i < 12 { 6 * (i / 6) } else { 0 })
+            .collect();
+        let inside = |i: usize, j: usize| i.min(j) >= first[i.max(j)];
+        let b = DMatrix::from_fn(n, n, |i, j| {
+            if inside(i, j) {
+                ((i * 5 + j * 3) % 13) as f64 / 13.0 - 0.45
+            } else {
+                0.0
+            }
+        });
+        let mut dense = DMatrix::from_fn(n, n, |i, j| {
+            if inside(i, j) {
+                (b[(i, j)] + b[(j, i)]) / 2.0
+            } else {
+                0.0
+            }
+        });
+        dense += DMatrix::identity(n, n) * 4.0;
+        let l = dense.clone().cholesky().unwrap().l();
+        let rhs = DVector::from_fn(n, |i, _| i as f64 - 5.0);
+        for simd in [true, false] {
+            let mut env = Envelope::new(first.clone());
+            env.set_simd(simd);
+            for i in 0..n {
+                for j in first[i]..=i {
+                    env.storage_mut()[i * n + j] = dense[(i, j)];
+                }
+            }
+            assert!(env.factor());
+            for i in 0..n {
+                for j in 0..=i {
+                    assert!((env.get(i, j) - l[(i, j)]).abs() < 1e-12, "L[{i}][{j}]");
+                }
+            }
+            let mut x: Vec<f64> = rhs.iter().copied().collect();
+            env.solve(&mut x);
+            assert!((&dense * DVector::from_column_slice(&x) - &rhs).amax() < 1e-10);
+            let mut many: Vec<f64> = rhs.iter().flat_map(|v| [*v, 1.0, -v, 0.0]).collect();
+            env.solve_many(&mut many, 4);
+            for i in 0..n {
+                assert!(
+                    (many[4 * i] - x[i]).abs() < 1e-12 && (many[4 * i + 2] + x[i]).abs() < 1e-12
+                );
+            }
+        }
+        let mut bad = Envelope::new(first);
+        assert!(!bad.factor(), "the zero matrix is not positive definite");
+    }
+}
