@@ -3,11 +3,12 @@
 //! (a separating contact carries no force), its wrenches (10), and the rolling update of the
 //! contact coordinates by Montana's equations (14)-(15).
 
-use super::hand::{Connection, ConnectionKind};
+use super::hand::Connection;
 use super::montana::{self, flip};
 use super::rigid::{BodyState, rotation_vector};
 use super::surface::LocalGeometry;
 use nalgebra::{Matrix3, Vector2, Vector3};
+use tendon_core::model::ConnectionKind;
 
 /// Geometry and kinematics of one connection at the current state, in {C_i}.
 #[derive(Debug, Clone, Copy)]
@@ -96,7 +97,7 @@ impl Damping {
 }
 
 /// The penalty force on body k in {C_i}: `[f_x, f_y, f_z, moments...]` in the order of the
-/// connection kind (length [`ConnectionKind::components`], the rest zero). Zero when the contact
+/// connection kind (length [`ConnectionKind::size`], the rest zero). Zero when the contact
 /// separates (`d_z > 0`); the normal force never pulls.
 pub fn penalty(c: &Connection, d: &Damping, g: &ContactGeom) -> [f64; 5] {
     let mut out = [0.0; 5];
@@ -131,7 +132,7 @@ pub fn world_force(
 /// contacts, only the one about the cylinder axis (y of {C_i}) for line contacts.
 pub fn rolling(kind: ConnectionKind, omega: &Vector3<f64>) -> Vector2<f64> {
     match kind {
-        ConnectionKind::Line => Vector2::new(0.0, omega.y),
+        ConnectionKind::LineContact => Vector2::new(0.0, omega.y),
         _ => Vector2::new(omega.x, omega.y),
     }
 }

@@ -14,7 +14,6 @@
 //! line through the last two minimizers, 2 y_k − y_(k−1) (on the default hand 0.69 Newton
 //! steps per control step, against 2.0 from y_k itself).
 
-use super::hand::ConnectionKind;
 use super::reference::Reference;
 use super::rigid::{BodyState, rotation_vector, world_inertia};
 use super::sparse::{Envelope, SparseGbar};
@@ -22,9 +21,8 @@ use super::system::{State, System};
 use nalgebra::{DVector, Vector3};
 use tendon_core::error::{Result, TendonError};
 use tendon_core::linalg::rank_tolerance;
-use tendon_core::tension::{
-    ContactSpec, ProblemLayout, Settings, TendonSpec, TensionOptimizer, TensionSolution,
-};
+use tendon_core::model::{ConnectionLimits, problem_layout};
+use tendon_core::tension::{ProblemLayout, Settings, TensionOptimizer, TensionSolution};
 
 /// The control law (34)-(36) with its buffers.
 #[derive(Debug, Clone)]
@@ -43,58 +41,21 @@ pub struct Controller {
     solves: usize,
 }
 
-/// The optimizer layout of the system: one contact per connection (`[f_x, f_y, f_z, m_z]`; the
-/// tilt moment m_x of line contacts is not limited by Table I) and one tendon per tendon.
-pub fn layout(sys: &System, free: usize) -> ProblemLayout {
-    let spec = &sys.hand.spec;
-    let contacts = sys
-        .hand
-        .connections
-        .iter()
-        .zip(&sys.offsets)
-        .map(|(c, &o)| {
-            let last = o + c.kind.components() - 1;
-            ContactSpec {
-                index: vec![o, o + 1, o + 2, last],
-                mu: c.params.mu,
-                f_min: c.params.f_min,
-                f_max: Some(c.params.f_max),
-                torsion: Some(c.params.torsion),
-                weights: None,
-            }
-        })
-        .collect();
-    let tendons = (0..sys.r)
-        .map(|j| TendonSpec {
-            index: sys.s + j,
-            t_min: spec.tendons.t_min,
-            t_max: Some(spec.tendons.t_max),
-            weights: None,
-        })
-        .collect();
-    ProblemLayout::new(sys.s + sys.r, free, spec.control.kappa, contacts, tendons)
-}
-
-/// Table I values (σ₁ max force, σ₂ min normal, σ₃ friction cone) of the components `f` of a
-/// connection (in {C_i}) with its limits; σ ≤ 0 when the constraint holds.
-pub fn table_one(kind: ConnectionKind, p: &super::hand::ContactParams, f: &[f64]) -> [f64; 3] {
-    let norm = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
-    let m = f[kind.components() - 1].abs();
-    let alpha = 1.0 / (1.0 + p.mu * p.mu).sqrt();
-    [
-        norm - p.f_max,
-        -f[2] + p.f_min,
-        alpha * norm + p.torsion * m - f[2],
-    ]
-}
-
 impl Controller {
     /// Builds the controller at the state `st` (decides the rank e of the internal forces).
     pub fn new(sys: &System, st: &State) -> Result<Self> {
         let (n6, dim) = (6 * sys.bodies(), sys.s + sys.r);
+        // The optimizer layout by the core's builder: every connection a contact of Table I on
+        // its limited components (`[f_x, f_y, f_z, m_z]`; the tilt moment m_x of line contacts
+        // is not limited by Table I), every tendon a tendon of Table II.
+        let spec = &sys.hand.spec;
+        let connections: Vec<ConnectionLimits> =
+            sys.hand.connections.iter().map(|c| c.limits()).collect();
+        let tendons = vec![(spec.tendons.t_min, Some(spec.tendons.t_max)); sys.r];
+        let layout = |free| problem_layout(&connections, &tendons, spec.control.kappa, free);
         // First with every tendon's column (e = r): E is built in the optimizer's buffer.
         let mut c = Controller {
-            opt: TensionOptimizer::new(&layout(sys, sys.r), Settings::default())?,
+            opt: TensionOptimizer::new(&layout(sys.r), Settings::default())?,
             kbar: sys.kbar(),
             selection: (0..sys.r).collect(),
             w: sys.envelope(),
@@ -154,7 +115,7 @@ impl Controller {
             tolerance: sys.hand.spec.control.tolerance,
             ..Settings::default()
         };
-        c.opt = TensionOptimizer::new(&layout(sys, e), settings)?;
+        c.opt = TensionOptimizer::new(&layout(e), settings)?;
         c.selection = chosen;
         c.y_prev = vec![0.0; e];
         c.y_start = vec![0.0; e];
@@ -169,6 +130,11 @@ impl Controller {
     /// The tendons whose internal-force columns span E.
     pub fn selection(&self) -> &[usize] {
         &self.selection
+    }
+
+    /// The layout the optimizer was built for (its contacts in the order of the connections).
+    pub fn layout(&self) -> &ProblemLayout {
+        self.opt.layout()
     }
 
     /// The constraints of the optimizer, in the order of its σ values.

@@ -8,9 +8,11 @@
 //! body). Connections of finger f, in this order:
 //! 1. joint 1 (metacarpal): two crossed hyperboloids of one sheet in point contact, the fixed one
 //!    on the palm, a 2-DoF rolling saddle (constrained: 3 translations and the spin about the
-//!    normal, components `[f_x, f_y, f_z, m_z]`);
-//! 2. joints 2 and 3: two cylinders in line contact, a 1-DoF rolling hinge (constrained: 3
-//!    translations, the tilt and the spin, `[f_x, f_y, f_z, m_x, m_z]`);
+//!    normal, components `[f_x, f_y, f_z, m_z]`: the core's
+//!    [`ConnectionKind::SoftFinger`]);
+//! 2. joints 2 and 3: two cylinders in line contact along the y axis of {C_i} (the cylinder
+//!    axis), a 1-DoF rolling hinge (constrained: 3 translations, the tilt about x and the spin,
+//!    `[f_x, f_y, f_z, m_x, m_z]`: [`ConnectionKind::LineContact`]);
 //! 3. the spherical fingerpad on the object sphere, a soft-finger contact (`[f_x, f_y, f_z, m_z]`).
 //!
 //! All are unilateral. Tendons of finger f (8f .. 8f+7): 1 and 2 flex and extend the distal
@@ -35,6 +37,7 @@ use super::surface::{PlacedSurface, Surface};
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 use tendon_core::error::{Result, TendonError};
+use tendon_core::model::{ConnectionKind, ConnectionLimits};
 use tendon_core::source_error::toml_error;
 
 /// The bundled default hand (human-finger sized; see the comments in the file).
@@ -204,36 +207,6 @@ pub struct EllipseSpec {
     pub period: f64,
 }
 
-/// The kind of a connection and the components of its force (in its contact frame {C_i}).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ConnectionKind {
-    /// 2-DoF rolling saddle in point contact: `[f_x, f_y, f_z, m_z]`.
-    Saddle,
-    /// 1-DoF rolling hinge in line contact along the y axis of {C_i}: `[f_x, f_y, f_z, m_x, m_z]`.
-    Line,
-    /// Soft-finger contact rolling in two directions: `[f_x, f_y, f_z, m_z]`.
-    SoftFinger,
-}
-
-impl ConnectionKind {
-    /// Number c of force components.
-    pub fn components(self) -> usize {
-        match self {
-            ConnectionKind::Line => 5,
-            _ => 4,
-        }
-    }
-
-    /// Constrained rotation axes of {C_i} (0 = x, 2 = z), in the order of the moment components.
-    pub fn moment_axes(self) -> &'static [usize] {
-        match self {
-            ConnectionKind::Line => &[0, 2],
-            _ => &[2],
-        }
-    }
-}
-
 /// A rigid body of the hand.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BodyModel {
@@ -254,7 +227,8 @@ pub struct BodyModel {
 pub struct Connection {
     /// Name (`finger1/joint1`, `finger1/pad`).
     pub name: String,
-    /// Kind and force components.
+    /// Kind and force components (in {C_i}, [`ConnectionKind::components`]): the saddle and
+    /// the pad soft fingers, the cylindrical joints line contacts along y.
     pub kind: ConnectionKind,
     /// Body i, or `None` for the palm (its surface pose is then in {P}).
     pub body_i: Option<usize>,
@@ -270,6 +244,20 @@ pub struct Connection {
     pub coords0: ContactCoords,
     /// Length of the contact line (line contacts), m.
     pub width: f64,
+}
+
+impl Connection {
+    /// Its kind and Table I limits, for the core's layout builder
+    /// ([`tendon_core::model::problem_layout`]).
+    pub fn limits(&self) -> ConnectionLimits {
+        ConnectionLimits {
+            kind: self.kind,
+            mu: self.params.mu,
+            f_min: self.params.f_min,
+            f_max: Some(self.params.f_max),
+            torsion: Some(self.params.torsion),
+        }
+    }
 }
 
 /// A tendon: the points it is fixed to or passes through, from the motor sheath on the palm
@@ -599,9 +587,9 @@ impl Hand {
             }
             let b = 3 * fi;
             let kinds = [
-                ConnectionKind::Saddle,
-                ConnectionKind::Line,
-                ConnectionKind::Line,
+                ConnectionKind::SoftFinger,
+                ConnectionKind::LineContact,
+                ConnectionKind::LineContact,
             ];
             for j in 0..3 {
                 let (si, sk, _) = surfaces[j];
@@ -749,6 +737,50 @@ mod tests {
             .to_string();
         assert!(e.contains("key `finger.count`") && !e.contains('\n'), "{e}");
         assert!(!e.contains(":0:"), "{e}");
+    }
+
+    /// The cylindrical joints are the core's line contact, whose line lies along y of {C_i}
+    /// (`tendon_core::model::connection`): at the initial contact, y of the Gauss frame of both
+    /// cylinders is their axis, and y is the one rotation the kind leaves free. The saddle and
+    /// the pads are soft fingers (spin held, both rollings free).
+    #[test]
+    fn line_contacts_lie_along_the_cylinder_axes() {
+        let hand = Hand::default_hand();
+        let mut lines = 0;
+        for (n, c) in hand.connections.iter().enumerate() {
+            let expected = if n % 4 == 1 || n % 4 == 2 {
+                ConnectionKind::LineContact
+            } else {
+                ConnectionKind::SoftFinger
+            };
+            assert_eq!(c.kind, expected, "{}", c.name);
+            if c.kind != ConnectionKind::LineContact {
+                continue;
+            }
+            lines += 1;
+            for (surf, alpha) in [
+                (&c.surf_i, c.coords0.alpha_i),
+                (&c.surf_k, c.coords0.alpha_k),
+            ] {
+                assert!(
+                    matches!(surf.surface, Surface::Cylinder { .. }),
+                    "{}",
+                    c.name
+                );
+                let (frame, _, _) = surf.frame_in_body(alpha);
+                let axis = surf.pose.rotation * Vector3::z();
+                assert!(
+                    (frame.column(1).dot(&axis).abs() - 1.0).abs() < 1e-12,
+                    "{}",
+                    c.name
+                );
+            }
+            let free: Vec<usize> = (0..3)
+                .filter(|a| !c.kind.moment_axes().contains(a))
+                .collect();
+            assert_eq!(free, vec![1], "{}", c.name);
+        }
+        assert_eq!(lines, 6);
     }
 
     #[test]

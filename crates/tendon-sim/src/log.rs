@@ -657,7 +657,7 @@ impl Logger {
                     .enumerate()
                     .map(|(ci, c)| {
                         let o = self.offsets[ci];
-                        let m = c.kind.components();
+                        let m = c.kind.size();
                         let (f, mo) = (&r.world_force[ci], &r.world_moment[ci]);
                         JContact {
                             name: &c.name,

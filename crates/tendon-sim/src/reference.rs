@@ -25,7 +25,6 @@
 //! an error naming the finger and the time.
 
 use super::contact;
-use super::hand::ConnectionKind;
 use super::rigid::{self, BodyState, rotation_vector, world_inertia};
 use super::system::System;
 use super::trajectory::Ellipse;
@@ -33,6 +32,7 @@ use nalgebra::{Isometry3, Matrix3, Translation3, Vector3};
 use tendon_core::error::{Result, TendonError};
 use tendon_core::linalg::blocktri::BlockTridiagonal;
 use tendon_core::linalg::kernels::{simd_available, with_simd};
+use tendon_core::model::ConnectionKind;
 
 /// A finger's kept constraint rows count as dependent (a singular posture) when the smallest
 /// pivot of the Cholesky factor of A Aᵀ falls below this fraction of the largest (the ratio of
@@ -60,16 +60,13 @@ pub struct Reference {
     pub residuals: Vec<f64>,
 }
 
-/// Residual of connection `c` along the directions the reference holds rigid: every
-/// constrained direction but the spin of a fingerpad (see the module notes), which reads 0.
-fn residual(kind: ConnectionKind, g: &contact::ContactGeom, out: &mut Vec<f64>) {
+/// Residual of a connection of kind `kind` along the directions the reference holds rigid:
+/// every constrained direction but the spin of a fingerpad (`pad`; see the module notes), which
+/// reads 0.
+fn residual(kind: ConnectionKind, pad: bool, g: &contact::ContactGeom, out: &mut Vec<f64>) {
     out.extend([g.disp.x, g.disp.y, g.disp.z]);
     for &a in kind.moment_axes() {
-        out.push(if kind == ConnectionKind::SoftFinger {
-            0.0
-        } else {
-            g.rot[a]
-        });
+        out.push(if pad { 0.0 } else { g.rot[a] });
     }
 }
 
@@ -177,11 +174,12 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
             let conns = 4 * f..4 * f + 4;
             let (c0, c1) = (
                 sys.offsets[4 * f],
-                sys.offsets[4 * f + 3] + hand.connections[4 * f + 3].kind.components(),
+                sys.offsets[4 * f + 3] + hand.connections[4 * f + 3].kind.size(),
             );
             res.clear();
             for c in conns {
-                residual(hand.connections[c].kind, &geoms[c], &mut res);
+                let conn = &hand.connections[c];
+                residual(conn.kind, conn.body_k == obj, &geoms[c], &mut res);
             }
             max_residual = res.iter().fold(max_residual, |a, r| a.max(r.abs()));
             step_residual = res.iter().fold(step_residual, |a, r| a.max(r.abs()));
@@ -221,10 +219,7 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                 .enumerate()
             {
                 let start = sys.offsets[4 * f + j] - c0;
-                let n = hand.connections[4 * f + j]
-                    .kind
-                    .components()
-                    .min(KEPT - start);
+                let n = hand.connections[4 * f + j].kind.size().min(KEPT - start);
                 debug_assert!(n <= ROWS, "connection {j} of finger {f} keeps {n} rows");
                 aat.size[j] = n;
                 for (r, xr) in xj.iter_mut().enumerate().take(n) {

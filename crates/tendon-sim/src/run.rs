@@ -9,7 +9,7 @@
 //! what remains explicit (geometric stiffness, gyroscopic terms, rolling) is slow at h = 1 ms.
 //! The motors hold the tendon rest lengths between control steps.
 
-use super::control::{Controller, table_one};
+use super::control::Controller;
 use super::hand::Hand;
 use super::log::{Live, LogOptions, LogOutput, Logger};
 pub use super::record::{Frame, SimResult, StepRecord, Summary};
@@ -20,6 +20,7 @@ use nalgebra::Vector3;
 use std::sync::mpsc::{SyncSender, sync_channel};
 use std::time::Instant;
 use tendon_core::error::{Result, TendonError};
+use tendon_core::tension::table_one;
 
 /// Options of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -248,11 +249,21 @@ pub fn simulate_logged(
         }
         let n = sc.acc.steps as f64;
         let forces: Vec<f64> = sc.acc.components.iter().map(|v| v / n).collect();
-        let sigma = hand
-            .connections
+        // Table I (σ₁ max force, σ₂ min normal, σ₃ friction cone) of every connection, one
+        // contact of the optimizer's layout each.
+        let sigma = ctl
+            .layout()
+            .contacts
             .iter()
-            .zip(&sys.offsets)
-            .map(|(c, &o)| table_one(c.kind, &c.params, &forces[o..o + c.kind.components()]))
+            .map(|spec| {
+                let t = table_one(spec, &forces);
+                let absent = f64::NEG_INFINITY;
+                [
+                    t.max_force.unwrap_or(absent),
+                    t.min_normal,
+                    t.friction_cone.unwrap_or(absent),
+                ]
+            })
             .collect();
         let ob = &st.bodies[obj];
         if !ob.position().iter().all(|v| v.is_finite()) {

@@ -3,7 +3,7 @@
 //!
 //! Layout of f̄ = [f; t]: the force components of the connections in their order (4 for
 //! saddles and pads, 5 for line contacts, each in its frame {C_i}, see
-//! [`super::hand::ConnectionKind`]), then the tensions of the tendons in their order. Wrenches
+//! [`tendon_core::model::ConnectionKind`]), then the tensions of the tendons in their order. Wrenches
 //! F^B stack per body (force, moment about the barycentre) in {P}, 6 rows per body.
 
 use super::contact::{self, ContactGeom, Damping};
@@ -127,7 +127,7 @@ impl System {
             .iter()
             .map(|c| {
                 offsets.push(s);
-                s += c.kind.components();
+                s += c.kind.size();
                 let bk = &hand.bodies[c.body_k];
                 let bi = c.body_i.map(|i| &hand.bodies[i]);
                 let m = reduced(bk.mass, bi.map(|b| b.mass));
@@ -232,7 +232,7 @@ impl System {
         for (ci, (c, g)) in self.hand.connections.iter().zip(geoms).enumerate() {
             let dirs = contact::unit_directions(c.kind, &g.frame);
             let ck = st.bodies[c.body_k].position();
-            for (n, (d, is_moment)) in dirs.iter().take(c.kind.components()).enumerate() {
+            for (n, (d, is_moment)) in dirs.iter().take(c.kind.size()).enumerate() {
                 let col = &mut out.cols[self.offsets[ci] + n];
                 let z = Vector3::zeros();
                 if *is_moment {
@@ -328,7 +328,7 @@ impl System {
         for (ci, (c, g)) in self.hand.connections.iter().zip(&sc.geoms).enumerate() {
             let f = contact::penalty(c, &self.damping[ci], g);
             let o = self.offsets[ci];
-            let m = c.kind.components();
+            let m = c.kind.size();
             let (p, d) = (&c.params, &self.damping[ci]);
             let touching = if g.disp.z > 0.0 { 0.0 } else { 1.0 };
             let normal = if f[2] > 0.0 { touching } else { 0.0 };
@@ -383,7 +383,7 @@ impl System {
         }
         for (ci, (c, g)) in self.hand.connections.iter().zip(&sc.geoms).enumerate() {
             let o = self.offsets[ci];
-            let m = c.kind.components();
+            let m = c.kind.size();
             let f = &sc.f0[o..o + m];
             let (fw, mw) = contact::world_force(c.kind, &g.frame, f);
             for (a, v) in sc.acc.components[o..o + m].iter_mut().zip(f) {

@@ -1,6 +1,20 @@
 //! Connections between bodies or with the environment (section II-C): contact (Gauss) frames,
 //! the wrench bases B_{i,k} of (8)-(10) for each connection type, the contact stiffness K_{i,k}
-//! of (9) and the limits of Table I.
+//! of (9) and the limits of Table I. The one connection type of the workspace: the model's
+//! analysis and the hand simulation (`tendon-sim`) both use [`ConnectionKind`].
+//!
+//! The line contact's axis. Section II-A fixes the normalized Gauss frame {C}: x and y span the
+//! tangent plane along the surface's coordinate lines, z is the outward normal; section II-D
+//! lets a connection roll (ω_x, ω_y of (14)-(15)) about the axes B^(a) leaves free; Table I
+//! limits only ‖f‖, f_z and the torsion |m| about the normal, so it does not depend on the axis.
+//! The 1-DoF cylindrical rolling joints of section VI are cylinders in line contact, and a
+//! cylinder in Gauss coordinates (angle u, axial position v) — Montana's parametrization, the
+//! one of the simulation's surfaces — has x = f_u/‖f_u‖ around the circumference and y = f_v/‖f_v‖
+//! along its axis. The contact line is a generator, so it lies along **y**: the joint rolls about
+//! y (ω_y free), and the springs (9) hold the tilt about x and the spin about z, B = [e₁ e₂ e₃
+//! e₄ e₆]. The 2-DoF saddle of section VI (crossed hyperboloids in point contact that roll both
+//! ways, unilateral, spin held) has the soft finger's B = [e₁ e₂ e₃ e₆] (c = 4, (8)), as has the
+//! fingerpad on the object.
 
 use crate::error::{Result, TendonError};
 use nalgebra::{DMatrix, Isometry3};
@@ -14,10 +28,12 @@ pub enum ConnectionKind {
     FrictionlessPoint,
     /// Unilateral point contact with friction: B = [e₁ e₂ e₃] (c = 3).
     PointWithFriction,
-    /// Soft finger: B = [e₁ e₂ e₃ e₆] (c = 4, forces and the torsional moment about the normal).
+    /// Soft finger: B = [e₁ e₂ e₃ e₆] (c = 4, forces and the torsional moment about the normal);
+    /// rolls about x and y. Also the 2-DoF rolling saddle of section VI (see the module docs).
     SoftFinger,
-    /// Line contact along the frame's x-axis (two cylinders rolling about it): B = [e₁ e₂ e₃ e₅
-    /// e₆] (c = 5: forces, tilt moment about y, torsional moment about z); free rotation about x.
+    /// Line contact along the frame's y-axis (two cylinders rolling about it, see the module
+    /// docs): B = [e₁ e₂ e₃ e₄ e₆] (c = 5: forces, tilt moment about x, torsional moment about
+    /// z); free rotation about y.
     LineContact,
     /// Bilateral hinge about the frame's z-axis: B = [e₁ … e₅] (c = 5); no unilateral limits.
     Hinge,
@@ -30,8 +46,20 @@ impl ConnectionKind {
             ConnectionKind::FrictionlessPoint => &[2],
             ConnectionKind::PointWithFriction => &[0, 1, 2],
             ConnectionKind::SoftFinger => &[0, 1, 2, 5],
-            ConnectionKind::LineContact => &[0, 1, 2, 4, 5],
+            ConnectionKind::LineContact => &[0, 1, 2, 3, 5],
             ConnectionKind::Hinge => &[0, 1, 2, 3, 4],
+        }
+    }
+
+    /// The rotation axes of the frame (0 = x, 1 = y, 2 = z) whose moments the connection
+    /// transmits, in the order of its moment components: the components ≥ 3 of
+    /// [`ConnectionKind::components`], less three.
+    pub fn moment_axes(self) -> &'static [usize] {
+        match self {
+            ConnectionKind::FrictionlessPoint | ConnectionKind::PointWithFriction => &[],
+            ConnectionKind::SoftFinger => &[2],
+            ConnectionKind::LineContact => &[0, 2],
+            ConnectionKind::Hinge => &[0, 1],
         }
     }
 
@@ -165,5 +193,41 @@ impl Connection {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The line contact lies along y of {C}: it transmits the tilt moment about x and the spin
+    /// about z and leaves the rolling about y free (module docs); the moment axes agree with the
+    /// components for every kind.
+    #[test]
+    fn line_contact_lies_along_y() {
+        let line = ConnectionKind::LineContact;
+        assert_eq!(line.components(), &[0, 1, 2, 3, 5]);
+        assert_eq!(line.moment_axes(), &[0, 2]);
+        let b = line.wrench_basis();
+        let free_rotation_y = (0..line.size()).all(|col| b[(4, col)] == 0.0);
+        assert!(free_rotation_y && (0..line.size()).any(|col| b[(3, col)] == 1.0));
+        // Table I's torsion |m| is the spin about the normal: the last limited component.
+        assert_eq!(line.limited_components(), Some(&[0, 1, 2, 4][..]));
+        assert_eq!(line.components()[4], 5);
+        for kind in [
+            ConnectionKind::FrictionlessPoint,
+            ConnectionKind::PointWithFriction,
+            ConnectionKind::SoftFinger,
+            line,
+            ConnectionKind::Hinge,
+        ] {
+            let moments: Vec<usize> = kind
+                .components()
+                .iter()
+                .filter(|&&k| k >= 3)
+                .map(|k| k - 3)
+                .collect();
+            assert_eq!(moments, kind.moment_axes(), "{kind:?}");
+        }
     }
 }

@@ -22,5 +22,5 @@ pub mod tendon;
 
 pub use connection::{Connection, ConnectionKind};
 pub use rigid::{Body, adjoint, hat, twist_exp, wrench_transform};
-pub use system::{ForceDistribution, Model};
+pub use system::{ConnectionLimits, ForceDistribution, Model, problem_layout};
 pub use tendon::{RoutePoint, Tendon};

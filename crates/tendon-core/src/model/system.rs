@@ -6,7 +6,7 @@
 //! [`Model::mass_matrix`]; the stiffness map of (19), (22), (23) is
 //! [`ForceDistribution::stiffness_map`].
 
-use super::connection::Connection;
+use super::connection::{Connection, ConnectionKind};
 use super::rigid::{Body, wrench_transform};
 use super::tendon::{Tendon, selection_matrix, tendon_matrix};
 use crate::error::{Result, TendonError};
@@ -298,39 +298,23 @@ impl Model {
         })
     }
 
-    /// The optimizer layout of this model: every unilateral connection (all kinds but the hinge)
-    /// becomes a contact of Table I with its μ, f_min, f_max, β; every tendon a tendon of Table II;
-    /// Γ from the motors. `free` is e, the column count of the basis that will be passed.
+    /// The optimizer layout of this model ([`problem_layout`] of its connections and tendons)
+    /// with Γ from the motors. `free` is e, the column count of the basis that will be passed.
     pub fn layout(&self, kappa: f64, free: usize) -> ProblemLayout {
-        let (offs, s) = self.connection_offsets();
-        let contacts = self
+        let connections: Vec<ConnectionLimits> = self
             .connections
             .iter()
-            .zip(offs)
-            .filter_map(|(c, off)| {
-                c.kind.limited_components().map(|local| ContactSpec {
-                    index: local.iter().map(|&a| off + a).collect(),
-                    mu: c.mu,
-                    f_min: c.f_min,
-                    f_max: c.f_max,
-                    torsion: c.torsion,
-                    weights: None,
-                })
+            .map(|c| ConnectionLimits {
+                kind: c.kind,
+                mu: c.mu,
+                f_min: c.f_min,
+                f_max: c.f_max,
+                torsion: c.torsion,
             })
             .collect();
-        let tendons = self
-            .tendons
-            .iter()
-            .enumerate()
-            .map(|(j, t)| TendonSpec {
-                index: s + j,
-                t_min: t.t_min,
-                t_max: t.t_max,
-                weights: None,
-            })
-            .collect();
+        let tendons: Vec<_> = self.tendons.iter().map(|t| (t.t_min, t.t_max)).collect();
+        let mut layout = problem_layout(&connections, &tendons, kappa, free);
         let gamma = self.selection_matrix();
-        let mut layout = ProblemLayout::new(s + self.tendons.len(), free, kappa, contacts, tendons);
         layout.gamma = Some(
             (0..gamma.nrows())
                 .map(|i| gamma.row(i).iter().copied().collect())
@@ -338,6 +322,61 @@ impl Model {
         );
         layout
     }
+}
+
+/// The limits of Table I of one connection, for [`problem_layout`] (forces in N, β in m⁻¹).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConnectionLimits {
+    /// The connection type (its components and which of them Table I limits).
+    pub kind: ConnectionKind,
+    /// Friction coefficient μ.
+    pub mu: f64,
+    /// Minimum normal force f̂ᵐⁱⁿ.
+    pub f_min: f64,
+    /// Maximum force module f̂ᵐᵃˣ; `None` for no bound.
+    pub f_max: Option<f64>,
+    /// Torsion coefficient β; `None` for 1/μ.
+    pub torsion: Option<f64>,
+}
+
+/// The workspace's one builder of an optimizer layout from connections and tendons, in the
+/// order of f̄ = [f; t] (12), (16): connection i takes the c_i components after those of the
+/// connections before it, every unilateral connection (all kinds but the hinge) becomes a
+/// contact of Table I on its [`ConnectionKind::limited_components`], and tendon j, given as
+/// its bounds `(t_min, t_max)` of Table II, sits at s + j. Γ is left unset; `free` is e.
+pub fn problem_layout(
+    connections: &[ConnectionLimits],
+    tendons: &[(f64, Option<f64>)],
+    kappa: f64,
+    free: usize,
+) -> ProblemLayout {
+    let mut s = 0;
+    let contacts = connections
+        .iter()
+        .filter_map(|c| {
+            let off = s;
+            s += c.kind.size();
+            c.kind.limited_components().map(|local| ContactSpec {
+                index: local.iter().map(|&a| off + a).collect(),
+                mu: c.mu,
+                f_min: c.f_min,
+                f_max: c.f_max,
+                torsion: c.torsion,
+                weights: None,
+            })
+        })
+        .collect();
+    let tendons = tendons
+        .iter()
+        .enumerate()
+        .map(|(j, &(t_min, t_max))| TendonSpec {
+            index: s + j,
+            t_min,
+            t_max,
+            weights: None,
+        })
+        .collect::<Vec<_>>();
+    ProblemLayout::new(s + tendons.len(), free, kappa, contacts, tendons)
 }
 
 fn theta_block(theta: &[f64], i: usize) -> [f64; 6] {

@@ -1,5 +1,6 @@
 //! The constraint functions (25)-(26) of one contact or tendon, with their gradients and
-//! Hessians with respect to the local components of f̄ (for the Newton step of (32)).
+//! Hessians with respect to the local components of f̄ (for the Newton step of (32)), and
+//! [`table_one`]: the workspace's one evaluation of Table I, which the simulation reports too.
 //!
 //! The norms ‖f‖ and |m| are smoothed to `√(‖·‖² + ε²)`, which is C^∞, never smaller than the
 //! norm (so a smoothed constraint that holds implies the exact one) and larger by at most ε.
@@ -27,6 +28,40 @@ pub(crate) struct Contact {
     pub f_max: f64,
     /// Weights (max force, min normal, cone).
     pub w: [f64; 3],
+}
+
+/// The values of Table I (25) of one contact, exact (no smoothing of the norms): σ ≤ 0 where
+/// the constraint holds, in newtons.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TableOne {
+    /// σ₁ = ‖f‖ − f̂ᵐᵃˣ (k = 1); `None` when the contact has no force bound.
+    pub max_force: Option<f64>,
+    /// σ₂ = −f_z + f̂ᵐⁱⁿ (k = 2).
+    pub min_normal: f64,
+    /// σ₃ = α‖f‖ + β|m| − f_z (k = 3, α = (1 + μ²)^(-1/2)); `None` for a frictionless contact.
+    pub friction_cone: Option<f64>,
+}
+
+/// Table I (25) of the contact `spec` at the force vector `fbar` (f̄ = [f; t], indexed by
+/// `spec.index`): the same constraint functions the optimizer's barrier (28) is built on,
+/// evaluated without smoothing.
+pub fn table_one(spec: &ContactSpec, fbar: &[f64]) -> TableOne {
+    let contact = Contact::new(spec, &Weights::default());
+    let mut out = [(ConstraintKind::MinNormal, f64::NAN); 3];
+    let k = contact.sigmas(&contact.local(fbar), 0.0, &mut out);
+    let mut table = TableOne {
+        max_force: None,
+        min_normal: f64::NAN,
+        friction_cone: None,
+    };
+    for &(kind, sigma) in &out[..k] {
+        match kind {
+            ConstraintKind::MaxForce => table.max_force = Some(sigma),
+            ConstraintKind::FrictionCone => table.friction_cone = Some(sigma),
+            _ => table.min_normal = sigma,
+        }
+    }
+    table
 }
 
 /// A tendon ready for evaluation.
@@ -262,4 +297,46 @@ fn smoothed_norm(v: &[f64], eps: f64) -> f64 {
         s += x * x;
     }
     s.sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Table I by hand for a soft-finger contact with all three constraints, and a frictionless
+    /// one without a force bound.
+    #[test]
+    fn table_one_by_hand() {
+        let spec = ContactSpec {
+            index: vec![1, 2, 3, 4],
+            mu: 0.75,
+            f_min: 0.5,
+            f_max: Some(20.0),
+            torsion: Some(40.0),
+            weights: None,
+        };
+        let fbar = [9.0, 3.0, -4.0, 12.0, 0.01];
+        let t = table_one(&spec, &fbar);
+        // ‖f‖ = 13, α = 1/√(1 + 0.5625) = 0.8.
+        assert_eq!(t.max_force, Some(13.0 - 20.0));
+        assert_eq!(t.min_normal, -12.0 + 0.5);
+        let cone = t.friction_cone.unwrap();
+        assert!(
+            (cone - (0.8 * 13.0 + 40.0 * 0.01 - 12.0)).abs() < 1e-12,
+            "{cone}"
+        );
+        let point = ContactSpec {
+            index: vec![0],
+            mu: 0.0,
+            f_min: 1.0,
+            f_max: None,
+            torsion: None,
+            weights: None,
+        };
+        let t = table_one(&point, &fbar);
+        assert_eq!(
+            (t.max_force, t.min_normal, t.friction_cone),
+            (None, -8.0, None)
+        );
+    }
 }

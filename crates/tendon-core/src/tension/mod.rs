@@ -39,6 +39,7 @@ pub use crate::layout::{
 };
 pub use barrier::Barrier;
 pub use batch::Bases;
+pub use constraints::{TableOne, table_one};
 pub use margin::{MarginResult, max_margin};
 pub use optimizer::{
     Settings, Status, TensionOptimizer, TensionSolution, Violation, WarmStartMode,
