@@ -22,6 +22,7 @@ pub mod linalg;
 pub mod matrix;
 pub mod model;
 pub mod number;
+pub mod plot;
 pub mod source_error;
 pub mod tension;
 

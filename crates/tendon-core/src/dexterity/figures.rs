@@ -3,9 +3,10 @@
 
 use super::crank::crank_curve;
 use super::global::{so3_samples, spherical_global};
-use super::plot::{HeatMap, LinePlot, Series};
+use super::plot::HeatMap;
 use super::spherical::Spherical;
 use crate::error::Result;
+use crate::plot::{LinePlot, Series};
 
 /// Fig. 2: UF₁ (solid) and the singular value (dashed) of the crank over [−180°, 180°).
 pub fn crank_svg(count: usize) -> Result<String> {
@@ -26,6 +27,8 @@ pub fn crank_svg(count: usize) -> Result<String> {
                 dashed: true,
             },
         ],
+        from_zero: true,
+        equal_axes: false,
     }
     .to_svg())
 }

@@ -7,7 +7,7 @@
 //! * [`spherical`]: the spherical mechanism of section 5 (Fig. 4, eq 36).
 //! * [`crank`]: the two-tendon crank of Figs. 1-2.
 //! * [`powell`], [`tables`]: the optimization of section 5.2 and Tables 1-3.
-//! * [`plot`]: small SVG line plots and heat maps (Figs. 2, 5, 6).
+//! * [`plot`]: the heat maps of Figs. 5, 6 (the line plot of Fig. 2 is [`crate::plot::LinePlot`]).
 //!
 //! For a tendon structure the structure matrix `A` (m×n, rows = tendons) is the Jacobian, so
 //! [`ud1`] and [`uf1`] rank m = n+1 structures directly.

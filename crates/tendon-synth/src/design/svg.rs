@@ -8,15 +8,17 @@
 //! radius in mm.
 
 use super::figures::Design;
-use std::fmt::Write;
+use tendon_core::plot::{Anchor, PALETTE, Stroke, Svg};
 
 const LINK: f64 = 210.0;
 const LEFT: f64 = 90.0;
 const CY: f64 = 190.0;
 const R_MAX_PX: f64 = 62.0;
-const COLORS: [&str; 8] = [
-    "#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2",
-];
+
+/// The colour of tendon `j`.
+fn color(j: usize) -> &'static str {
+    PALETTE[j % PALETTE.len()]
+}
 
 /// The SVG text of `design`. `r_max` (m) is the radius drawn as the largest circle.
 pub fn schematic(design: &Design, r_max: f64) -> String {
@@ -26,44 +28,35 @@ pub fn schematic(design: &Design, r_max: f64) -> String {
     let height = legend_top + 18.0 * (m as f64 + 1.0) + 10.0;
     let joint_x = |i: usize| LEFT + 60.0 + LINK * i as f64;
     let px = |r: f64| R_MAX_PX * r / r_max;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif">"#
-    );
-    let _ = writeln!(
-        s,
-        r#"<rect width="100%" height="100%" fill="white"/><text x="12" y="24" font-size="15">{}</text>"#,
-        escape(&format!(
+    let mut svg = Svg::new(width, height, 12.0);
+    svg.text(
+        (12.0, 24.0),
+        &format!(
             "design {} (rank {}): {}x{} structure, worst-case tendon force {:.1} N",
             design.id, design.rank, design.joints, design.tendons, design.peak_force
-        ))
+        ),
+        Anchor::Start,
+        Some(15.0),
+        None,
     );
     // Base (ground) with hatching.
     let bx = LEFT - 6.0;
-    let _ = writeln!(
-        s,
-        r##"<line x1="{bx}" y1="{}" x2="{bx}" y2="{}" stroke="#333" stroke-width="3"/>"##,
-        CY - R_MAX_PX - 20.0,
-        CY + R_MAX_PX + 20.0
-    );
-    let mut y = CY - R_MAX_PX - 20.0;
-    while y < CY + R_MAX_PX + 20.0 {
-        let _ = writeln!(
-            s,
-            r##"<line x1="{bx}" y1="{y:.1}" x2="{:.1}" y2="{:.1}" stroke="#333" stroke-width="1"/>"##,
-            bx - 10.0,
-            y + 10.0
-        );
+    let (top, bottom) = (CY - R_MAX_PX - 20.0, CY + R_MAX_PX + 20.0);
+    svg.line((bx, top), (bx, bottom), &Stroke::solid("#333", 3.0));
+    let mut y = top;
+    while y < bottom {
+        svg.line((bx, y), (bx - 10.0, y + 10.0), &Stroke::solid("#333", 1.0));
         y += 12.0;
     }
     // Links.
     let tip = joint_x(n - 1) + LINK * 0.7;
-    let _ = writeln!(
-        s,
-        r##"<line x1="{bx}" y1="{CY}" x2="{tip:.1}" y2="{CY}" stroke="#999" stroke-width="7" stroke-linecap="round"/>"##
-    );
+    let link = Stroke {
+        round: true,
+        ..Stroke::solid("#999", 7.0)
+    };
+    svg.line((bx, CY), (tip, CY), &link);
     // Pulleys: one circle per distinct radius at each joint.
+    let rim = Stroke::solid("#555", 1.5);
     for i in 0..n {
         let mut radii: Vec<f64> = (0..m)
             .map(|j| design.radii[j][i])
@@ -73,17 +66,15 @@ pub fn schematic(design: &Design, r_max: f64) -> String {
         radii.dedup();
         let x = joint_x(i);
         for r in radii.iter().rev() {
-            let _ = writeln!(
-                s,
-                r##"<circle cx="{x:.1}" cy="{CY}" r="{:.1}" fill="#f4f4f4" stroke="#555" stroke-width="1.5"/>"##,
-                px(*r)
-            );
+            svg.circle((x, CY), px(*r), "#f4f4f4", 1.0, Some(&rim));
         }
-        let _ = writeln!(
-            s,
-            r##"<circle cx="{x:.1}" cy="{CY}" r="3" fill="#333"/><text x="{x:.1}" y="{:.1}" font-size="12" text-anchor="middle">joint {}</text>"##,
-            CY + R_MAX_PX + 40.0,
-            i + 1
+        svg.circle((x, CY), 3.0, "#333", 1.0, None);
+        svg.text(
+            (x, CY + R_MAX_PX + 40.0),
+            &format!("joint {}", i + 1),
+            Anchor::Middle,
+            None,
+            None,
         );
     }
     // Half width of each joint's pulley stack (px).
@@ -92,7 +83,7 @@ pub fn schematic(design: &Design, r_max: f64) -> String {
         .collect();
     // Tendons.
     for j in 0..m {
-        let color = COLORS[j % COLORS.len()];
+        let color = color(j);
         let lane = (j as f64 - (m as f64 - 1.0) / 2.0) * 4.0;
         let row = &design.structure[j];
         let reach = row.iter().rposition(|&e| e != 0).unwrap_or(0);
@@ -112,47 +103,41 @@ pub fn schematic(design: &Design, r_max: f64) -> String {
         }
         let end = (joint_x(reach) + LINK * 0.45, contact(reach));
         pts.push(end);
-        let path: Vec<String> = pts.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
-        let _ = writeln!(
-            s,
-            r#"<polyline points="{}" fill="none" stroke="{color}" stroke-width="2"/>"#,
-            path.join(" ")
-        );
-        let _ = writeln!(
-            s,
-            r#"<rect x="{:.1}" y="{:.1}" width="8" height="8" fill="{color}"/><circle cx="{:.1}" cy="{:.1}" r="5" fill="{color}"/><text x="{:.1}" y="{:.1}" font-size="11" text-anchor="end">t{}</text>"#,
-            end.0 - 4.0,
-            end.1 - 4.0,
-            pts[0].0,
-            pts[0].1,
-            pts[0].0 - 8.0 - 16.0 * (j % 2) as f64,
-            pts[0].1 + 4.0,
-            j + 1
+        svg.polyline(&pts, &Stroke::solid(color, 2.0));
+        svg.rect((end.0 - 4.0, end.1 - 4.0), (8.0, 8.0), color, None);
+        svg.circle(pts[0], 5.0, color, 1.0, None);
+        svg.text(
+            (pts[0].0 - 8.0 - 16.0 * (j % 2) as f64, pts[0].1 + 4.0),
+            &format!("t{}", j + 1),
+            Anchor::End,
+            Some(11.0),
+            None,
         );
         for (i, &sign) in row.iter().enumerate().take(reach + 1) {
             let (x, y) = (joint_x(i), contact(i));
             if sign == 0 {
-                let _ = writeln!(
-                    s,
-                    r#"<circle cx="{x:.1}" cy="{y:.1}" r="2.5" fill="{color}"/>"#
-                );
+                svg.circle((x, y), 2.5, color, 1.0, None);
                 continue;
             }
             let dy = if sign > 0 { -5.0 } else { 12.0 };
             let dx = 10.0 + 14.0 * (j % 3) as f64;
-            let _ = writeln!(
-                s,
-                r#"<text x="{:.1}" y="{:.1}" font-size="9" fill="{color}">{}</text>"#,
-                x + dx,
-                y + dy,
-                mm(design.radii[j][i])
+            let label = mm(design.radii[j][i]);
+            svg.text(
+                (x + dx, y + dy),
+                &label,
+                Anchor::Start,
+                Some(9.0),
+                Some(color),
             );
         }
     }
     // Legend: one line per tendon.
-    let _ = writeln!(
-        s,
-        r#"<text x="12" y="{legend_top:.1}" font-size="12">tendon: structure row, radii (mm), peak force over the task (N); radii labels in mm</text>"#
+    svg.text(
+        (12.0, legend_top),
+        "tendon: structure row, radii (mm), peak force over the task (N); radii labels in mm",
+        Anchor::Start,
+        None,
+        None,
     );
     for j in 0..m {
         let row: Vec<String> = design.structure[j]
@@ -160,22 +145,21 @@ pub fn schematic(design: &Design, r_max: f64) -> String {
             .map(|&e| if e == 0 { "0".into() } else { format!("{e:+}") })
             .collect();
         let radii: Vec<String> = design.radii[j].iter().map(|&r| mm(r)).collect();
-        let _ = writeln!(
-            s,
-            r#"<text x="12" y="{:.1}" font-size="12" fill="{}">{}</text>"#,
-            legend_top + 18.0 * (j as f64 + 1.0),
-            COLORS[j % COLORS.len()],
-            escape(&format!(
+        svg.text(
+            (12.0, legend_top + 18.0 * (j as f64 + 1.0)),
+            &format!(
                 "t{}: [{}]  r = [{}]  peak {:.1} N",
                 j + 1,
                 row.join(" "),
                 radii.join(", "),
                 design.tendon_peak_forces[j]
-            ))
+            ),
+            Anchor::Start,
+            None,
+            Some(color(j)),
         );
     }
-    s.push_str("</svg>\n");
-    s
+    svg.finish()
 }
 
 /// A radius in mm without trailing zeros (`0` for no pulley).
@@ -186,11 +170,4 @@ fn mm(r: f64) -> String {
     } else {
         format!("{v:.1}")
     }
-}
-
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
