@@ -56,9 +56,10 @@ SETTINGS
     vector) | \"z_axis\" [+ \"x_axis\"]}, \"mass\", \"inertia\"}], \"tendons\": [{\"route\":
     [{\"body\" (0 = environment), \"point\" (in the body frame)}], \"stiffness\", \"motor\",
     \"t_min\", \"t_max\"}], \"connections\": [{\"kind\" (frictionless_point |
-    point_with_friction | soft_finger | line_contact | hinge), \"body\", \"other\"
-    (0 = environment), \"frame\" (in the frame of body; z = normal into body), \"stiffness\",
-    \"mu\", \"f_min\", \"f_max\", \"torsion\"}], \"motors\"}, \"configuration\" (θ, 6 per body),
+    point_with_friction | soft_finger | line_contact (line along y of the frame) | hinge),
+    \"body\", \"other\" (0 = environment), \"frame\" (in the frame of body; z = normal into
+    body), \"stiffness\", \"mu\", \"f_min\", \"f_max\", \"torsion\"}], \"motors\"},
+    \"configuration\" (θ, 6 per body),
     \"wrench\" (F^B, 6 per body) | \"external_wrench\" (load; F^B = −load), \"internal\"
     (\"active\" = E of (23), default | \"all\" = N(Ḡ)), \"kappa\", \"weights\", \"settings\"}.
 OUTPUT (--json)

@@ -43,8 +43,10 @@
 //! ```
 //! Bodies are numbered from 1 (0 is the environment); a route point and a contact frame are
 //! given in the frame of their body ({P} for the environment). Connection kinds:
-//! `frictionless_point`, `point_with_friction`, `soft_finger`, `line_contact`, `hinge`; every
-//! kind but `hinge` becomes a contact of Table I, in connection order.
+//! `frictionless_point`, `point_with_friction`, `soft_finger`, `line_contact` (the contact line
+//! along y of the frame: components f_x, f_y, f_z, m_x, m_z), `hinge`
+//! ([`crate::model::ConnectionKind`]); every kind but `hinge` becomes a contact of Table I, in
+//! connection order.
 //!
 //! ## Report
 //! `{"status": "converged" | "iteration_cap" | "infeasible", "y", "solution" (f̄), "cost",
