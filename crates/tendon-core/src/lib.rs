@@ -17,12 +17,12 @@ pub mod exact_len;
 pub mod feasibility;
 pub mod inverse;
 pub mod io;
-pub mod kernels;
 pub mod layout;
 pub mod linalg;
 pub mod matrix;
 pub mod model;
 pub mod number;
+pub mod plot;
 pub mod source_error;
 pub mod tension;
 
