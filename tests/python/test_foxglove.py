@@ -8,6 +8,7 @@ import asyncio
 import json
 import os
 import pathlib
+import signal
 import socket
 import subprocess
 import time
@@ -212,6 +213,41 @@ def test_live_server_advertises_and_streams():
         sc.ParseFromString(got[1])
         assert len({e.id: e for e in sc.entities}["tendons"].lines) == 24
         assert proc.wait(timeout=30) == 0, proc.stderr.read()
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+
+def test_ctrl_c_stops_the_live_server_and_finishes_the_log(tmp_path):
+    port = free_port()
+    out = tmp_path / "run.mcap"
+    proc = subprocess.Popen(
+        [tendon_bin(), "simulate", "--live", f"127.0.0.1:{port}", "--duration", "30",
+         "--out", str(out), "--json"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        line = proc.stderr.readline()
+        assert f"ws://127.0.0.1:{port}" in line, line
+        proc.send_signal(signal.SIGINT)
+        stdout, stderr = proc.communicate(timeout=15)
+        assert proc.returncode == 130, stderr
+        assert stderr.startswith("tendon: interrupted at t = ") and stderr.count("\n") == 1, stderr
+        summary = json.loads(stdout)
+        assert summary["interrupted"] is True
+        assert 0 < summary["control_steps"] < 30000
+        # The server is gone and the log is a finished MCAP file with the steps simulated.
+        with pytest.raises(OSError):
+            socket.create_connection(("127.0.0.1", port), timeout=1).close()
+        with open(out, "rb") as f:
+            reader = make_reader(f)
+            stats = reader.get_summary().statistics
+            tendons = sum(1 for _, c, _ in reader.iter_messages(topics=["/tendons"]))
+        assert stats.message_count > 0
+        assert tendons == summary["control_steps"]
     finally:
         if proc.poll() is None:
             proc.kill()

@@ -19,6 +19,14 @@ impl CliError {
             code: 2,
         }
     }
+
+    /// The command was stopped by Ctrl-C (exit code [`crate::interrupt::EXIT_INTERRUPTED`]).
+    pub fn interrupted(message: impl Into<String>) -> Self {
+        CliError {
+            message: message.into(),
+            code: crate::interrupt::EXIT_INTERRUPTED,
+        }
+    }
 }
 
 impl From<TendonError> for CliError {

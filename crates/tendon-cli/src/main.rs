@@ -1,9 +1,11 @@
 //! `tendon`: the command-line driver of tendon-core and tendon-synth. Parsing and formatting only;
 //! every computation lives in the library crates. Exit status: 0 on success (whatever the verdict),
-//! 2 on bad input or a failed task, with a one-line message on stderr.
+//! 2 on bad input or a failed task, 130 when Ctrl-C stopped `simulate` (its files finished), with
+//! a one-line message on stderr.
 
 mod cmd;
 mod failure;
+mod interrupt;
 mod output;
 mod progress;
 

@@ -40,5 +40,6 @@ pub mod trajectory;
 pub use hand::{DEFAULT_HAND, Hand, HandSpec};
 pub use log::{Compression, Live, LogOptions, mcap_bytes};
 pub use run::{
-    Logging, SimOptions, SimResult, Summary, simulate, simulate_logged, simulate_with_progress,
+    Logging, SimOptions, SimResult, Summary, simulate, simulate_logged, simulate_logged_until,
+    simulate_with_progress,
 };

@@ -690,6 +690,14 @@ impl Logger {
         Ok(())
     }
 
+    /// Publishes every further message to the live server at once, without waiting for its
+    /// wall-clock time (the run was interrupted).
+    pub fn stop_pacing(&mut self) {
+        if let Some(l) = &mut self.live {
+            l.speed = f64::INFINITY;
+        }
+    }
+
     /// Finishes the file (when one was asked for).
     pub fn finish(self) -> Result<LogOutput> {
         let t0 = Instant::now();

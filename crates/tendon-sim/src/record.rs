@@ -94,6 +94,8 @@ pub struct Summary {
     /// Wall-clock time the logging thread spent encoding and writing (s; in parallel with the
     /// loop, 0 without a log).
     pub logging_wall_s: f64,
+    /// The run was stopped before `duration` (Ctrl-C): every figure covers the steps simulated.
+    pub interrupted: bool,
     /// Mean wall-clock time of a control step: distribution (21), (23) and optimizer (µs).
     pub control_time_mean_us: f64,
     /// Largest control step time (µs).

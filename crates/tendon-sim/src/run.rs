@@ -17,6 +17,8 @@ use super::reference::{self, Reference};
 use super::system::{State, System};
 use super::trajectory::Ellipse;
 use nalgebra::Vector3;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{SyncSender, sync_channel};
 use std::time::Instant;
 use tendon_core::error::{Result, TendonError};
@@ -80,9 +82,11 @@ fn spawn_logger(
     reference_path: &[Vector3<f64>],
     logging: Logging,
     steps: usize,
+    stop: &Arc<AtomicBool>,
 ) -> Result<(SyncSender<LogItem>, LogThread)> {
     let (tx, rx) = sync_channel::<LogItem>(LOG_QUEUE);
     let (hand, offsets, path) = (hand.clone(), offsets.to_vec(), reference_path.to_vec());
+    let stop = stop.clone();
     let handle = std::thread::Builder::new()
         .name("tendon-log".into())
         .spawn(move || {
@@ -97,6 +101,10 @@ fn spawn_logger(
             let mut records = Vec::with_capacity(steps);
             let mut frames = Vec::with_capacity(steps + 1);
             for (n, frame, rec) in rx {
+                if stop.load(Ordering::Relaxed) {
+                    // Interrupted: the frames still queued go out at once.
+                    log.stop_pacing();
+                }
                 log.step(n, &frame, rec.as_ref())?;
                 frames.push(frame);
                 records.extend(rec);
@@ -121,6 +129,21 @@ pub fn simulate_logged(
     opts: &SimOptions,
     progress: &mut dyn FnMut(usize, usize),
     logging: Option<Logging>,
+) -> Result<(SimResult, Option<Vec<u8>>)> {
+    let never = Arc::new(AtomicBool::new(false));
+    simulate_logged_until(hand, opts, progress, logging, &never)
+}
+
+/// [`simulate_logged`] that stops early once `stop` is set (e.g. by Ctrl-C): the loop checks it
+/// after every control step (so at least one runs), ends the run there and finishes the log
+/// (a complete MCAP file of the steps simulated; the live server gets the queued frames without
+/// pacing). The summary then has `interrupted` set and covers the steps simulated.
+pub fn simulate_logged_until(
+    hand: &Hand,
+    opts: &SimOptions,
+    progress: &mut dyn FnMut(usize, usize),
+    logging: Option<Logging>,
+    stop: &Arc<AtomicBool>,
 ) -> Result<(SimResult, Option<Vec<u8>>)> {
     if !(opts.duration.is_finite() && opts.duration > 0.0 && opts.duration <= 600.0) {
         return Err(TendonError::InvalidArgument(format!(
@@ -176,7 +199,14 @@ pub fn simulate_logged(
         .map(|s| s[hand.object].position())
         .collect();
     let mut log = match logging {
-        Some(l) => Some(spawn_logger(hand, &sys.offsets, &reference_path, l, steps)?),
+        Some(l) => Some(spawn_logger(
+            hand,
+            &sys.offsets,
+            &reference_path,
+            l,
+            steps,
+            stop,
+        )?),
         None => None,
     };
     let mut records = Vec::with_capacity(if log.is_some() { 0 } else { steps });
@@ -217,6 +247,7 @@ pub fn simulate_logged(
     let (mut solve_total, mut solve_max) = (0.0f64, 0.0f64);
     let mut max_pen: f64 = 0.0;
     let obj = hand.object;
+    let mut interrupted = false;
     for k in 0..steps {
         let t0 = Instant::now();
         sys.prepare(&st, &mut sc);
@@ -289,6 +320,10 @@ pub fn simulate_logged(
         };
         keep(k + 1, frame, Some(rec), &mut log)?;
         progress(k + 1, steps);
+        if stop.load(Ordering::Relaxed) && k + 1 < steps {
+            interrupted = true;
+            break;
+        }
     }
     sys.prepare(&st, &mut sc);
     for g in sc.geometry().0 {
@@ -319,7 +354,8 @@ pub fn simulate_logged(
         sub,
     );
     summary.loop_wall_s = loop_wall;
-    summary.loop_real_time_factor = opts.duration / loop_wall;
+    summary.loop_real_time_factor = summary.duration / loop_wall;
+    summary.interrupted = interrupted;
     summary.setup_wall_s = setup_wall;
     summary.logging_wall_s = logging_wall;
     Ok((
@@ -380,8 +416,10 @@ fn summarize(
             / records.len() as f64
     };
     let count = |s: &str| records.iter().filter(|r| r.status == s).count();
+    // Simulated time: `opts.duration` unless the run was interrupted.
+    let duration = records.len() as f64 / hand.spec.control.rate_hz;
     Summary {
-        duration: records.len() as f64 / hand.spec.control.rate_hz,
+        duration,
         control_steps: records.len(),
         dynamics_steps: records.len() * sub,
         tracking_rms_m: rms,
@@ -393,12 +431,13 @@ fn summarize(
             .iter()
             .map(|r| r.max_sigma_commanded)
             .fold(f64::NEG_INFINITY, f64::max),
-        real_time_factor: opts.duration / wall,
+        real_time_factor: duration / wall,
         wall_time_s: wall,
         loop_real_time_factor: f64::NAN,
         loop_wall_s: f64::NAN,
         setup_wall_s: f64::NAN,
         logging_wall_s: 0.0,
+        interrupted: false,
         control_time_mean_us: solve_total / records.len() as f64,
         control_time_max_us: solve_max,
         iterations_mean: records.iter().map(|r| r.iterations as f64).sum::<f64>()

@@ -14,12 +14,19 @@
 //! `iteration_cap_steps`, `infeasible_steps`, `free_parameters`, `flexor_mean` (tendons 1, 3
 //! of the last finger), `antagonist_mean` (its tendons 2, 4, 6, 7, 8), `tendon5_mean`,
 //! `max_penetration_m`, `reference_residual`, plus `out` (the MCAP file or `null`), `plots`
-//! (the files written) and `live` (the server address or `null`).
+//! (the files written), `live` (the server address or `null`) and `interrupted` (Ctrl-C stopped
+//! the run; its figures cover the steps simulated).
+//!
+//! Ctrl-C stops the run at the next control step: the MCAP file of the steps simulated is
+//! finished and written (a valid, shorter log), the plots and the summary follow, the live
+//! server is stopped, one line on stderr says so and the exit status is 130. A second Ctrl-C
+//! exits at once (130) without writing the files.
 //! Wall-clock figures appear only here, never in the MCAP file, which is byte-identical for
 //! identical inputs.
 
 use crate::Global;
 use crate::failure::CliError;
+use crate::interrupt;
 use crate::output::{print_json, write_file};
 use crate::progress;
 use std::path::PathBuf;
@@ -31,6 +38,11 @@ pub const DEFAULT_LIVE: &str = "127.0.0.1:8765";
 
 /// Arguments of `tendon simulate`.
 #[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Ctrl-C stops the run at the next control step: the MCAP file (--out) of the steps \
+simulated is finished and written, plots and summary follow, the --live server stops, and the exit \
+status is 130 (\"interrupted\": true in --json). A second Ctrl-C exits at once, writing nothing."
+)]
 pub struct Args {
     /// Hand description (TOML, keys in docs/hand.md); the bundled default hand when absent.
     #[arg(long)]
@@ -120,6 +132,8 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
         tendon_core::io::check_writable(dir, true)?;
     }
     let live_addr = args.live.as_deref().map(live_addr).transpose()?;
+    // From here on, Ctrl-C stops the run at its next step and the files are still finished.
+    let stop = interrupt::watch()?;
     let (spec, text) = match &args.hand {
         Some(p) => {
             let text = std::fs::read_to_string(p)
@@ -163,7 +177,7 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
         mcap: args.out.is_some(),
         live,
     };
-    let result = sim::simulate_logged(
+    let result = sim::simulate_logged_until(
         &hand,
         &opts,
         &mut |done, _| {
@@ -172,6 +186,7 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
             }
         },
         Some(logging),
+        &stop,
     );
     bar.finish_and_clear();
     let live_url = server.map(|(s, addr, _ctx)| {
@@ -218,6 +233,14 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
             s.loop_real_time_factor,
             out_name.as_deref().unwrap_or("no file")
         );
+    }
+    if s.interrupted {
+        return Err(CliError::interrupted(format!(
+            "interrupted at t = {:.3} s ({} of {steps} control steps); wrote {}",
+            s.duration,
+            s.control_steps,
+            out_name.as_deref().unwrap_or("no file")
+        )));
     }
     Ok(())
 }

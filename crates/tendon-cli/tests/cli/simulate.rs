@@ -119,3 +119,102 @@ fn bad_input_exits_2_with_one_line() {
         "/nonexistent/dir",
     );
 }
+
+/// Starts `tendon simulate ARGS --duration 30 --out DIR/run.mcap --json --quiet`, sends it
+/// SIGINT once `ready` returns (given the child's stderr), and checks the interrupted run: exit
+/// status 130 within a few seconds, one line on stderr saying so, a JSON summary with
+/// `interrupted` and fewer steps, and a finished MCAP file (summary section, statistics) that
+/// holds exactly the steps simulated.
+fn interrupt_run(name: &str, args: &[&str], ready: impl FnOnce(&mut dyn std::io::BufRead)) {
+    use std::io::{BufReader, Read};
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let dir = scratch(name);
+    let out = dir.join("run.mcap");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_tendon"))
+        .arg("simulate")
+        .args(args)
+        .args(["--duration", "30", "--out", &out.display().to_string()])
+        .args(["--json", "--quiet"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts tendon");
+    let mut stderr = BufReader::new(child.stderr.take().expect("piped"));
+    ready(&mut stderr);
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("runs kill");
+    assert!(kill.success());
+    let sent = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().expect("waits") {
+            break s;
+        }
+        if sent.elapsed() > Duration::from_secs(15) {
+            let _ = child.kill();
+            panic!("tendon simulate {args:?} still runs 15 s after SIGINT");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    let mut rest = String::new();
+    stderr.read_to_string(&mut rest).unwrap();
+    let mut stdout = String::new();
+    child
+        .stdout
+        .take()
+        .unwrap()
+        .read_to_string(&mut stdout)
+        .unwrap();
+    assert_eq!(status.code(), Some(130), "{args:?}: {rest}");
+    assert_eq!(rest.lines().count(), 1, "{args:?}: {rest}");
+    assert!(
+        rest.starts_with("tendon: interrupted at t = "),
+        "{args:?}: {rest}"
+    );
+    let v: serde_json::Value = serde_json::from_str(&stdout).expect("a JSON summary");
+    assert_eq!(v["interrupted"], true, "{v}");
+    let steps = v["control_steps"].as_u64().unwrap();
+    assert!((1..30_000).contains(&steps), "{v}");
+    let bytes = std::fs::read(&out).expect("the log was written");
+    let summary = mcap::Summary::read(&bytes)
+        .expect("a readable MCAP file")
+        .expect("with its summary section");
+    let stats = summary.stats.expect("statistics");
+    assert!(stats.message_count > 0);
+    let tendons = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| m.expect("every message reads back"))
+        .filter(|m| m.channel.topic == "/tendons")
+        .count();
+    assert_eq!(
+        tendons as u64, steps,
+        "one /tendons message per step simulated"
+    );
+}
+
+#[test]
+fn ctrl_c_stops_a_live_run_and_finishes_its_log() {
+    interrupt_run(
+        "simulate-sigint-live",
+        &["--live", "127.0.0.1:0"],
+        |stderr| {
+            // The server is up (and Ctrl-C watched) once it prints its address.
+            let mut line = String::new();
+            stderr.read_line(&mut line).unwrap();
+            assert!(
+                line.contains("serving the run at ws://127.0.0.1:"),
+                "{line}"
+            );
+        },
+    );
+}
+
+#[test]
+fn ctrl_c_stops_a_run_with_out_and_finishes_its_log() {
+    // Ctrl-C is watched within milliseconds of the start; 30 s take longer than 1 s to simulate.
+    interrupt_run("simulate-sigint-out", &[], |_| {
+        std::thread::sleep(std::time::Duration::from_secs(1))
+    });
+}

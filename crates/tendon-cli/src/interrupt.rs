@@ -1,0 +1,62 @@
+//! Ctrl-C (SIGINT) during a long command: the first one sets a flag that the command polls (it
+//! stops at its next step and finishes its files); a second one exits at once with
+//! [`EXIT_INTERRUPTED`], writing nothing more.
+//!
+//! The signal is watched with tokio's signal handling on a thread of its own: tokio (with its
+//! `signal` feature) is already in the build as the Foxglove SDK's runtime, so this adds no crate.
+
+use crate::failure::CliError;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Exit status of an interrupted command: 128 + SIGINT, the shell's convention.
+pub const EXIT_INTERRUPTED: i32 = 130;
+
+/// Starts watching for Ctrl-C and returns the flag the first one sets. The handler is in place
+/// when this returns (from then on Ctrl-C no longer kills the process at once).
+pub fn watch() -> Result<Arc<AtomicBool>, CliError> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let seen = flag.clone();
+    let (ready, installed) = std::sync::mpsc::sync_channel::<Result<(), String>>(1);
+    std::thread::Builder::new()
+        .name("tendon-sigint".into())
+        .spawn(move || {
+            let rt = match tokio::runtime::Builder::new_current_thread()
+                .enable_io()
+                .build()
+            {
+                Ok(rt) => rt,
+                Err(e) => {
+                    let _ = ready.send(Err(e.to_string()));
+                    return;
+                }
+            };
+            rt.block_on(async move {
+                #[cfg(unix)]
+                let signal =
+                    tokio::signal::unix::signal(tokio::signal::unix::SignalKind::interrupt());
+                #[cfg(windows)]
+                let signal = tokio::signal::windows::ctrl_c();
+                let mut signal = match signal {
+                    Ok(s) => s,
+                    Err(e) => {
+                        let _ = ready.send(Err(e.to_string()));
+                        return;
+                    }
+                };
+                let _ = ready.send(Ok(()));
+                while signal.recv().await.is_some() {
+                    if seen.swap(true, Ordering::SeqCst) {
+                        eprintln!("tendon: interrupted twice: stopped without finishing the files");
+                        std::process::exit(EXIT_INTERRUPTED);
+                    }
+                }
+            });
+        })
+        .map_err(|e| CliError::input(format!("cannot watch for Ctrl-C: {e}")))?;
+    match installed.recv() {
+        Ok(Ok(())) => Ok(flag),
+        Ok(Err(e)) => Err(CliError::input(format!("cannot watch for Ctrl-C: {e}"))),
+        Err(_) => Err(CliError::input("cannot watch for Ctrl-C")),
+    }
+}
