@@ -2,6 +2,9 @@
 
 use tendon_core::TendonError;
 
+/// Exit status of a command stopped by Ctrl-C: 128 + SIGINT, the shell's convention.
+pub const EXIT_INTERRUPTED: i32 = 130;
+
 /// A failed command: the message for stderr and the process exit code.
 #[derive(Debug)]
 pub struct CliError {
@@ -20,11 +23,11 @@ impl CliError {
         }
     }
 
-    /// The command was stopped by Ctrl-C (exit code [`crate::interrupt::EXIT_INTERRUPTED`]).
+    /// The command was stopped by Ctrl-C (exit code [`EXIT_INTERRUPTED`]).
     pub fn interrupted(message: impl Into<String>) -> Self {
         CliError {
             message: message.into(),
-            code: crate::interrupt::EXIT_INTERRUPTED,
+            code: EXIT_INTERRUPTED,
         }
     }
 }

@@ -5,12 +5,9 @@
 //! The signal is watched with tokio's signal handling on a thread of its own: tokio (with its
 //! `signal` feature) is already in the build as the Foxglove SDK's runtime, so this adds no crate.
 
-use crate::failure::CliError;
+use crate::failure::{CliError, EXIT_INTERRUPTED};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-
-/// Exit status of an interrupted command: 128 + SIGINT, the shell's convention.
-pub const EXIT_INTERRUPTED: i32 = 130;
 
 /// Starts watching for Ctrl-C and returns the flag the first one sets. The handler is in place
 /// when this returns (from then on Ctrl-C no longer kills the process at once).
