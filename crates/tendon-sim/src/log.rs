@@ -38,7 +38,6 @@ use foxglove::Encode;
 use foxglove::messages as fx;
 use mcap::records::MessageHeader;
 use nalgebra::{UnitQuaternion, Vector3};
-use serde::Serialize;
 use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::io::Cursor;
@@ -275,98 +274,155 @@ fn fpose(p: &Vector3<f64>, q: &UnitQuaternion<f64>) -> fx::Pose {
     }
 }
 
-#[derive(Serialize)]
-struct JTime {
-    sec: u64,
-    nsec: u64,
-}
+/// The JSON of the own topics, written straight into a buffer: the bytes of serde_json's
+/// compact form of the same objects (keys in schema order; numbers by serde_json's float and
+/// integer formatters, non-finite numbers as `null`), without its per-key escaping and
+/// serialization calls.
+struct Json<'a>(&'a mut Vec<u8>);
 
-fn jtime(t: f64) -> JTime {
-    let n = nanos(t);
-    JTime {
-        sec: n / 1_000_000_000,
-        nsec: n % 1_000_000_000,
+impl Json<'_> {
+    fn raw(&mut self, s: &str) {
+        self.0.extend_from_slice(s.as_bytes());
+    }
+
+    fn num(&mut self, v: f64) {
+        use serde_json::ser::Formatter;
+        if v.is_finite() {
+            // Writing to a Vec cannot fail.
+            let _ = serde_json::ser::CompactFormatter.write_f64(&mut *self.0, v);
+        } else {
+            self.raw("null");
+        }
+    }
+
+    fn int(&mut self, v: u64) {
+        use serde_json::ser::Formatter;
+        let _ = serde_json::ser::CompactFormatter.write_u64(&mut *self.0, v);
+    }
+
+    fn str(&mut self, s: &str) {
+        let _ = serde_json::to_writer(&mut *self.0, s);
+    }
+
+    fn nums(&mut self, v: &[f64]) {
+        self.0.push(b'[');
+        for (i, &x) in v.iter().enumerate() {
+            if i > 0 {
+                self.0.push(b',');
+            }
+            self.num(x);
+        }
+        self.0.push(b']');
+    }
+
+    /// `{"timestamp":{"sec":..,"nsec":..}` (the object stays open).
+    fn open_stamped(&mut self, t: f64) {
+        let n = nanos(t);
+        self.raw(r#"{"timestamp":{"sec":"#);
+        self.int(n / 1_000_000_000);
+        self.raw(r#","nsec":"#);
+        self.int(n % 1_000_000_000);
+        self.0.push(b'}');
+    }
+
+    fn v3(&mut self, key: &str, v: &Vector3<f64>) {
+        self.raw(key);
+        self.raw(r#"{"x":"#);
+        self.num(v.x);
+        self.raw(r#","y":"#);
+        self.num(v.y);
+        self.raw(r#","z":"#);
+        self.num(v.z);
+        self.0.push(b'}');
+    }
+
+    fn quat(&mut self, key: &str, q: &UnitQuaternion<f64>) {
+        self.raw(key);
+        self.raw(r#"{"x":"#);
+        self.num(q.i);
+        self.raw(r#","y":"#);
+        self.num(q.j);
+        self.raw(r#","z":"#);
+        self.num(q.k);
+        self.raw(r#","w":"#);
+        self.num(q.w);
+        self.0.push(b'}');
     }
 }
 
-#[derive(Serialize)]
-struct JV3 {
-    x: f64,
-    y: f64,
-    z: f64,
+/// `/object/reference` (`tendon.ObjectPose`) of the record `r`, orientation `q0`.
+fn json_reference(buf: &mut Vec<u8>, r: &StepRecord, q0: &UnitQuaternion<f64>) {
+    let mut j = Json(buf);
+    j.open_stamped(r.t);
+    j.v3(r#","position":"#, &r.reference);
+    j.quat(r#","orientation":"#, q0);
+    j.0.push(b'}');
 }
 
-fn jv3(v: &Vector3<f64>) -> JV3 {
-    JV3 {
-        x: v.x,
-        y: v.y,
-        z: v.z,
+/// `/object/actual` (`tendon.ObjectState`) of the record `r`.
+fn json_actual(buf: &mut Vec<u8>, r: &StepRecord) {
+    let mut j = Json(buf);
+    j.open_stamped(r.t);
+    j.v3(r#","position":"#, &r.position);
+    j.quat(r#","orientation":"#, &r.orientation);
+    j.v3(r#","velocity":"#, &r.velocity);
+    j.v3(r#","angular_velocity":"#, &r.angular_velocity);
+    j.0.push(b'}');
+}
+
+/// `/tendons` (`tendon.Tensions`) of the record `r`.
+fn json_tendons(buf: &mut Vec<u8>, r: &StepRecord) {
+    let mut j = Json(buf);
+    j.open_stamped(r.t);
+    j.raw(r#","tensions":"#);
+    j.nums(&r.tensions);
+    j.raw(r#","actual":"#);
+    j.nums(&r.actual_tensions);
+    j.0.push(b'}');
+}
+
+/// `/contacts` (`tendon.Contacts`) of the record `r` (`offsets`: first force component of
+/// every connection).
+fn json_contacts(buf: &mut Vec<u8>, hand: &Hand, offsets: &[usize], r: &StepRecord) {
+    let mut j = Json(buf);
+    j.open_stamped(r.t);
+    j.raw(r#","contacts":["#);
+    for (ci, c) in hand.connections.iter().enumerate() {
+        if ci > 0 {
+            j.0.push(b',');
+        }
+        let (o, m) = (offsets[ci], c.kind.components());
+        let (f, mo) = (&r.world_force[ci], &r.world_moment[ci]);
+        j.raw(r#"{"name":"#);
+        j.str(&c.name);
+        j.raw(r#","force":"#);
+        j.nums(&r.forces[o..o + m]);
+        j.raw(r#","commanded":"#);
+        j.nums(&r.commanded[o..o + m]);
+        j.raw(r#","sigma":"#);
+        j.nums(&r.sigma[ci]);
+        j.raw(r#","world_force":"#);
+        j.nums(&[f.x, f.y, f.z]);
+        j.raw(r#","world_moment":"#);
+        j.nums(&[mo.x, mo.y, mo.z]);
+        j.0.push(b'}');
     }
+    j.raw("]}");
 }
 
-#[derive(Serialize)]
-struct JQuat {
-    x: f64,
-    y: f64,
-    z: f64,
-    w: f64,
-}
-
-fn jquat(q: &UnitQuaternion<f64>) -> JQuat {
-    JQuat {
-        x: q.i,
-        y: q.j,
-        z: q.k,
-        w: q.w,
-    }
-}
-
-#[derive(Serialize)]
-struct JPose {
-    timestamp: JTime,
-    position: JV3,
-    orientation: JQuat,
-}
-
-#[derive(Serialize)]
-struct JState {
-    timestamp: JTime,
-    position: JV3,
-    orientation: JQuat,
-    velocity: JV3,
-    angular_velocity: JV3,
-}
-
-#[derive(Serialize)]
-struct JTensions<'a> {
-    timestamp: JTime,
-    tensions: &'a [f64],
-    actual: &'a [f64],
-}
-
-#[derive(Serialize)]
-struct JContact<'a> {
-    name: &'a str,
-    force: &'a [f64],
-    commanded: &'a [f64],
-    sigma: [f64; 3],
-    world_force: [f64; 3],
-    world_moment: [f64; 3],
-}
-
-#[derive(Serialize)]
-struct JContacts<'a> {
-    timestamp: JTime,
-    contacts: Vec<JContact<'a>>,
-}
-
-#[derive(Serialize)]
-struct JOptimizer {
-    timestamp: JTime,
-    status: &'static str,
-    iterations: usize,
-    cost: f64,
-    max_sigma: f64,
+/// `/optimizer` (`tendon.Optimizer`) of the record `r`.
+fn json_optimizer(buf: &mut Vec<u8>, r: &StepRecord) {
+    let mut j = Json(buf);
+    j.open_stamped(r.t);
+    j.raw(r#","status":"#);
+    j.str(r.status);
+    j.raw(r#","iterations":"#);
+    j.int(r.iterations as u64);
+    j.raw(r#","cost":"#);
+    j.num(r.cost);
+    j.raw(r#","max_sigma":"#);
+    j.num(r.max_sigma_commanded);
+    j.0.push(b'}');
 }
 
 /// Where encoded messages go: an MCAP file and/or a live server.
@@ -503,7 +559,7 @@ pub struct Logger {
     hand: Hand,
     offsets: Vec<usize>,
     names: Vec<String>,
-    reference_path: Vec<fx::Point3>,
+    scene: SceneEncoder,
     viz: usize,
     mcap: Option<McapSink>,
     live: Option<Live>,
@@ -534,7 +590,7 @@ impl Logger {
     ) -> Result<Logger> {
         let t0 = Instant::now();
         let viz = opts.viz_every.max(1);
-        let reference_path = reference_points(reference);
+        let scene = SceneEncoder::new(hand, &reference_points(reference))?;
         let mcap = if mcap {
             Some(McapSink::new(hand, opts)?)
         } else {
@@ -544,7 +600,7 @@ impl Logger {
             hand: hand.clone(),
             offsets: offsets.to_vec(),
             names: hand.bodies.iter().map(|b| frame_id(&b.name)).collect(),
-            reference_path,
+            scene,
             viz,
             mcap,
             live,
@@ -565,15 +621,7 @@ impl Logger {
 
     fn proto(&mut self, ch: usize, t: f64, msg: &impl Encode) -> Result<()> {
         self.buf.clear();
-        msg.encode(&mut self.buf)
-            .map_err(|e| TendonError::Solver(format!("protobuf encoding: {e}")))?;
-        self.emit(ch, t)
-    }
-
-    fn json(&mut self, ch: usize, t: f64, msg: &impl Serialize) -> Result<()> {
-        self.buf.clear();
-        serde_json::to_writer(&mut self.buf, msg)
-            .map_err(|e| TendonError::Solver(e.to_string()))?;
+        msg.encode(&mut self.buf).map_err(proto_err)?;
         self.emit(ch, t)
     }
 
@@ -598,8 +646,9 @@ impl Logger {
                     .collect(),
             };
             self.proto(TF, t, &tf)?;
-            let scene = scene_update(&self.hand, frame, rec, &self.reference_path);
-            self.proto(SCENE, t, &scene)?;
+            self.buf.clear();
+            self.scene.encode(&self.hand, frame, rec, &mut self.buf)?;
+            self.emit(SCENE, t)?;
             let obj = self.hand.object;
             let q0 = self.hand.initial[obj].rotation;
             let (rpos, apos, aq) = match rec {
@@ -619,72 +668,21 @@ impl Logger {
         }
         if let Some(r) = rec {
             let q0 = self.hand.initial[self.hand.object].rotation;
-            self.json(
-                OREF,
-                t,
-                &JPose {
-                    timestamp: jtime(t),
-                    position: jv3(&r.reference),
-                    orientation: jquat(&q0),
-                },
-            )?;
-            self.json(
-                OACT,
-                t,
-                &JState {
-                    timestamp: jtime(t),
-                    position: jv3(&r.position),
-                    orientation: jquat(&r.orientation),
-                    velocity: jv3(&r.velocity),
-                    angular_velocity: jv3(&r.angular_velocity),
-                },
-            )?;
-            self.json(
-                TENDONS,
-                t,
-                &JTensions {
-                    timestamp: jtime(t),
-                    tensions: &r.tensions,
-                    actual: &r.actual_tensions,
-                },
-            )?;
-            let hand = &self.hand;
-            let contacts = JContacts {
-                timestamp: jtime(t),
-                contacts: hand
-                    .connections
-                    .iter()
-                    .enumerate()
-                    .map(|(ci, c)| {
-                        let o = self.offsets[ci];
-                        let m = c.kind.components();
-                        let (f, mo) = (&r.world_force[ci], &r.world_moment[ci]);
-                        JContact {
-                            name: &c.name,
-                            force: &r.forces[o..o + m],
-                            commanded: &r.commanded[o..o + m],
-                            sigma: r.sigma[ci],
-                            world_force: [f.x, f.y, f.z],
-                            world_moment: [mo.x, mo.y, mo.z],
-                        }
-                    })
-                    .collect(),
-            };
             self.buf.clear();
-            serde_json::to_writer(&mut self.buf, &contacts)
-                .map_err(|e| TendonError::Solver(e.to_string()))?;
+            json_reference(&mut self.buf, r, &q0);
+            self.emit(OREF, t)?;
+            self.buf.clear();
+            json_actual(&mut self.buf, r);
+            self.emit(OACT, t)?;
+            self.buf.clear();
+            json_tendons(&mut self.buf, r);
+            self.emit(TENDONS, t)?;
+            self.buf.clear();
+            json_contacts(&mut self.buf, &self.hand, &self.offsets, r);
             self.emit(CONTACTS, t)?;
-            self.json(
-                OPTIMIZER,
-                t,
-                &JOptimizer {
-                    timestamp: jtime(t),
-                    status: r.status,
-                    iterations: r.iterations,
-                    cost: r.cost,
-                    max_sigma: r.max_sigma_commanded,
-                },
-            )?;
+            self.buf.clear();
+            json_optimizer(&mut self.buf, r);
+            self.emit(OPTIMIZER, t)?;
         }
         self.busy += t0.elapsed();
         Ok(())
@@ -725,6 +723,168 @@ pub fn reference_points(reference: &[Vector3<f64>]) -> Vec<fx::Point3> {
     path
 }
 
+fn ident() -> fx::Pose {
+    fx::Pose {
+        position: Some(fx::Vector3::default()),
+        orientation: Some(fx::Quaternion {
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+            w: 1.0,
+        }),
+    }
+}
+
+fn entity(
+    timestamp: Option<fx::Timestamp>,
+    frame_id: String,
+    id: String,
+    frame_locked: bool,
+) -> fx::SceneEntity {
+    fx::SceneEntity {
+        timestamp,
+        frame_id,
+        id,
+        lifetime: Some(fx::Duration::new(0, 0)),
+        frame_locked,
+        ..Default::default()
+    }
+}
+
+fn sphere(pos: Vector3<f64>, d: f64, c: [f64; 4]) -> fx::SpherePrimitive {
+    fx::SpherePrimitive {
+        pose: Some(fx::Pose {
+            position: Some(fv3(&pos)),
+            orientation: ident().orientation,
+        }),
+        size: Some(fx::Vector3 { x: d, y: d, z: d }),
+        color: Some(fcolor(c)),
+    }
+}
+
+/// The entities of the scene that are the same in every frame but for their `timestamp`: the
+/// bodies (frame-locked: phalanges, pads, object), the palm saddles, and the reference path;
+/// the first list precedes the tendons and contacts in [`scene_update`], the reference follows.
+fn fixed_entities(
+    hand: &Hand,
+    timestamp: Option<fx::Timestamp>,
+    reference_path: &[fx::Point3],
+) -> (Vec<fx::SceneEntity>, fx::SceneEntity) {
+    let mut entities = Vec::new();
+    for (j, b) in hand.bodies.iter().enumerate() {
+        let mut e = entity(timestamp, frame_id(&b.name), b.name.clone(), true);
+        if j == hand.object {
+            e.spheres.push(sphere(
+                Vector3::zeros(),
+                2.0 * b.radius,
+                [0.9, 0.5, 0.1, 0.9],
+            ));
+            entities.push(e);
+            continue;
+        }
+        e.cylinders.push(fx::CylinderPrimitive {
+            pose: Some(ident()),
+            size: Some(fx::Vector3 {
+                x: 2.0 * b.radius,
+                y: 2.0 * b.radius,
+                z: b.length,
+            }),
+            bottom_scale: 1.0,
+            top_scale: 1.0,
+            color: Some(fcolor([0.8, 0.75, 0.7, 1.0])),
+        });
+        if j % 3 == 2 {
+            let pad = &hand.connections[4 * (j / 3) + 3].surf_i;
+            if let super::surface::Surface::Sphere { radius } = pad.surface {
+                e.spheres.push(sphere(
+                    pad.pose.translation.vector,
+                    2.0 * radius,
+                    [0.9, 0.3, 0.3, 1.0],
+                ));
+            }
+        }
+        entities.push(e);
+    }
+    let mut palm = entity(timestamp, "palm".into(), "palm".into(), true);
+    palm.spheres = hand
+        .connections
+        .iter()
+        .filter(|c| c.body_i.is_none())
+        .map(|c| {
+            let (_, p, _) = c.surf_i.frame_in_body(c.coords0.alpha_i);
+            sphere(p, 0.012, [0.4, 0.4, 0.5, 1.0])
+        })
+        .collect();
+    entities.push(palm);
+    let mut reference = entity(timestamp, "palm".into(), "reference".into(), false);
+    reference.lines.push(fx::LinePrimitive {
+        r#type: fx::line_primitive::Type::LineStrip as i32,
+        pose: Some(ident()),
+        thickness: 0.0006,
+        scale_invariant: false,
+        points: reference_path.to_vec(),
+        color: Some(fcolor([0.1, 0.7, 0.9, 1.0])),
+        colors: vec![],
+        indices: vec![],
+    });
+    (entities, reference)
+}
+
+/// The entities of the scene that change from frame to frame: `tendons` (line strips in {P}
+/// through the routing points at this frame's poses, coloured by tension) and `contacts` (an
+/// arrow along the mean force on body k at its contact point).
+fn moving_entities(hand: &Hand, frame: &Frame, rec: Option<&StepRecord>) -> [fx::SceneEntity; 2] {
+    let ts = Some(stamp(frame.t));
+    let t_max = hand.spec.tendons.t_max;
+    let mut tendons = entity(ts, "palm".into(), "tendons".into(), false);
+    tendons.lines = hand
+        .tendons
+        .iter()
+        .enumerate()
+        .map(|(j, route)| {
+            let tension = rec.map_or(0.0, |r| r.actual_tensions[j]);
+            fx::LinePrimitive {
+                r#type: fx::line_primitive::Type::LineStrip as i32,
+                pose: Some(ident()),
+                thickness: 0.0012,
+                scale_invariant: false,
+                points: route
+                    .points
+                    .iter()
+                    .map(|(b, p)| match b {
+                        Some(i) => fp3(&(frame.poses[*i] * nalgebra::Point3::from(*p)).coords),
+                        None => fp3(p),
+                    })
+                    .collect(),
+                color: Some(fcolor(tension_color(tension, t_max))),
+                colors: vec![],
+                indices: vec![],
+            }
+        })
+        .collect();
+    let mut contacts = entity(ts, "palm".into(), "contacts".into(), false);
+    if let Some(r) = rec {
+        for (f, p) in r.world_force.iter().zip(&r.contact_points) {
+            let norm = f.norm();
+            if norm <= ACTIVE_FORCE_N {
+                continue;
+            }
+            let q = UnitQuaternion::rotation_between(&Vector3::x(), f).unwrap_or_else(|| {
+                UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
+            });
+            contacts.arrows.push(fx::ArrowPrimitive {
+                pose: Some(fpose(p, &q)),
+                shaft_length: norm * ARROW_M_PER_N,
+                shaft_diameter: 0.0015,
+                head_length: 0.003,
+                head_diameter: 0.003,
+                color: Some(fcolor([0.1, 0.8, 0.2, 1.0])),
+            });
+        }
+    }
+    [tendons, contacts]
+}
+
 /// The `/scene` message of a frame (`rec`: the record of the period ending there, `None` at
 /// t = 0; `reference_path` from [`reference_points`]).
 pub fn scene_update(
@@ -733,146 +893,89 @@ pub fn scene_update(
     rec: Option<&StepRecord>,
     reference_path: &[fx::Point3],
 ) -> fx::SceneUpdate {
-    {
-        let t = frame.t;
-        let ident = fx::Pose {
-            position: Some(fx::Vector3::default()),
-            orientation: Some(fx::Quaternion {
-                x: 0.0,
-                y: 0.0,
-                z: 0.0,
-                w: 1.0,
-            }),
+    let (mut entities, reference) = fixed_entities(hand, Some(stamp(frame.t)), reference_path);
+    entities.extend(moving_entities(hand, frame, rec));
+    entities.push(reference);
+    fx::SceneUpdate {
+        deletions: vec![],
+        entities,
+    }
+}
+
+/// Protobuf tag of `SceneUpdate.entities` (field 2, length-delimited).
+const ENTITIES_TAG: u8 = (2 << 3) | 2;
+
+fn put_varint(buf: &mut Vec<u8>, mut v: u64) {
+    while v >= 0x80 {
+        buf.push(v as u8 | 0x80);
+        v >>= 7;
+    }
+    buf.push(v as u8);
+}
+
+fn proto_err(e: impl std::fmt::Display) -> TendonError {
+    TendonError::Solver(format!("protobuf encoding: {e}"))
+}
+
+/// The `/scene` encoder of [`Logger`]: the fixed entities are encoded once without their
+/// timestamp (field 1 of `SceneEntity`, which protobuf writes first), and every frame writes
+/// each as its timestamp followed by those bytes; only the tendons and contacts are built and
+/// encoded per frame. The bytes equal those of encoding [`scene_update`].
+struct SceneEncoder {
+    before: Vec<Vec<u8>>,
+    reference: Vec<u8>,
+    stamp: Vec<u8>,
+}
+
+impl SceneEncoder {
+    fn new(hand: &Hand, reference_path: &[fx::Point3]) -> Result<SceneEncoder> {
+        let (before, reference) = fixed_entities(hand, None, reference_path);
+        let enc = |e: &fx::SceneEntity| -> Result<Vec<u8>> {
+            let mut b = Vec::new();
+            e.encode(&mut b).map_err(proto_err)?;
+            Ok(b)
         };
-        let entity = |frame_id: String, id: String, frame_locked: bool| fx::SceneEntity {
-            timestamp: Some(stamp(t)),
-            frame_id,
-            id,
-            lifetime: Some(fx::Duration::new(0, 0)),
-            frame_locked,
+        Ok(SceneEncoder {
+            before: before.iter().map(enc).collect::<Result<_>>()?,
+            reference: enc(&reference)?,
+            stamp: Vec::new(),
+        })
+    }
+
+    fn put_fixed(buf: &mut Vec<u8>, stamp: &[u8], rest: &[u8]) {
+        buf.push(ENTITIES_TAG);
+        put_varint(buf, (stamp.len() + rest.len()) as u64);
+        buf.extend_from_slice(stamp);
+        buf.extend_from_slice(rest);
+    }
+
+    /// Appends the `/scene` message of `frame` to `buf`.
+    fn encode(
+        &mut self,
+        hand: &Hand,
+        frame: &Frame,
+        rec: Option<&StepRecord>,
+        buf: &mut Vec<u8>,
+    ) -> Result<()> {
+        self.stamp.clear();
+        fx::SceneEntity {
+            timestamp: Some(stamp(frame.t)),
             ..Default::default()
-        };
-        let sphere = |pos: Vector3<f64>, d: f64, c: [f64; 4]| fx::SpherePrimitive {
-            pose: Some(fx::Pose {
-                position: Some(fv3(&pos)),
-                orientation: ident.orientation,
-            }),
-            size: Some(fx::Vector3 { x: d, y: d, z: d }),
-            color: Some(fcolor(c)),
-        };
-        let mut entities = Vec::new();
-        for (j, b) in hand.bodies.iter().enumerate() {
-            let mut e = entity(frame_id(&b.name), b.name.clone(), true);
-            if j == hand.object {
-                e.spheres.push(sphere(
-                    Vector3::zeros(),
-                    2.0 * b.radius,
-                    [0.9, 0.5, 0.1, 0.9],
-                ));
-                entities.push(e);
-                continue;
-            }
-            e.cylinders.push(fx::CylinderPrimitive {
-                pose: Some(ident),
-                size: Some(fx::Vector3 {
-                    x: 2.0 * b.radius,
-                    y: 2.0 * b.radius,
-                    z: b.length,
-                }),
-                bottom_scale: 1.0,
-                top_scale: 1.0,
-                color: Some(fcolor([0.8, 0.75, 0.7, 1.0])),
-            });
-            if j % 3 == 2 {
-                let pad = &hand.connections[4 * (j / 3) + 3].surf_i;
-                if let super::surface::Surface::Sphere { radius } = pad.surface {
-                    e.spheres.push(sphere(
-                        pad.pose.translation.vector,
-                        2.0 * radius,
-                        [0.9, 0.3, 0.3, 1.0],
-                    ));
-                }
-            }
-            entities.push(e);
         }
-        let mut palm = entity("palm".into(), "palm".into(), true);
-        palm.spheres = hand
-            .connections
-            .iter()
-            .filter(|c| c.body_i.is_none())
-            .map(|c| {
-                let (_, p, _) = c.surf_i.frame_in_body(c.coords0.alpha_i);
-                sphere(p, 0.012, [0.4, 0.4, 0.5, 1.0])
-            })
-            .collect();
-        entities.push(palm);
-        // Tendons: line strips in {P} through the routing points at this frame's poses.
-        let t_max = hand.spec.tendons.t_max;
-        let mut tendons = entity("palm".into(), "tendons".into(), false);
-        tendons.lines = hand
-            .tendons
-            .iter()
-            .enumerate()
-            .map(|(j, route)| {
-                let tension = rec.map_or(0.0, |r| r.actual_tensions[j]);
-                fx::LinePrimitive {
-                    r#type: fx::line_primitive::Type::LineStrip as i32,
-                    pose: Some(ident),
-                    thickness: 0.0012,
-                    scale_invariant: false,
-                    points: route
-                        .points
-                        .iter()
-                        .map(|(b, p)| match b {
-                            Some(i) => fp3(&(frame.poses[*i] * nalgebra::Point3::from(*p)).coords),
-                            None => fp3(p),
-                        })
-                        .collect(),
-                    color: Some(fcolor(tension_color(tension, t_max))),
-                    colors: vec![],
-                    indices: vec![],
-                }
-            })
-            .collect();
-        entities.push(tendons);
-        // Contact forces: an arrow along the mean force on body k at its contact point.
-        let mut contacts = entity("palm".into(), "contacts".into(), false);
-        if let Some(r) = rec {
-            for (f, p) in r.world_force.iter().zip(&r.contact_points) {
-                let norm = f.norm();
-                if norm <= ACTIVE_FORCE_N {
-                    continue;
-                }
-                let q = UnitQuaternion::rotation_between(&Vector3::x(), f).unwrap_or_else(|| {
-                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
-                });
-                contacts.arrows.push(fx::ArrowPrimitive {
-                    pose: Some(fpose(p, &q)),
-                    shaft_length: norm * ARROW_M_PER_N,
-                    shaft_diameter: 0.0015,
-                    head_length: 0.003,
-                    head_diameter: 0.003,
-                    color: Some(fcolor([0.1, 0.8, 0.2, 1.0])),
-                });
-            }
+        .encode(&mut self.stamp)
+        .map_err(proto_err)?;
+        for e in &self.before {
+            Self::put_fixed(buf, &self.stamp, e);
         }
-        entities.push(contacts);
-        let mut reference = entity("palm".into(), "reference".into(), false);
-        reference.lines.push(fx::LinePrimitive {
-            r#type: fx::line_primitive::Type::LineStrip as i32,
-            pose: Some(ident),
-            thickness: 0.0006,
-            scale_invariant: false,
-            points: reference_path.to_vec(),
-            color: Some(fcolor([0.1, 0.7, 0.9, 1.0])),
-            colors: vec![],
-            indices: vec![],
-        });
-        entities.push(reference);
+        // A SceneUpdate of the moving entities alone encodes as their `entities` fields.
         fx::SceneUpdate {
             deletions: vec![],
-            entities,
+            entities: moving_entities(hand, frame, rec).into(),
         }
+        .encode(buf)
+        .map_err(proto_err)?;
+        Self::put_fixed(buf, &self.stamp, &self.reference);
+        Ok(())
     }
 }
 
@@ -896,6 +999,190 @@ pub fn mcap_bytes(res: &SimResult, opts: &LogOptions) -> Result<Vec<u8>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    // The own topics' messages as serde structs: what the JSON writers must match byte for byte.
+    fn serde<T: serde::Serialize>(v: &T) -> Vec<u8> {
+        serde_json::to_vec(v).unwrap()
+    }
+
+    #[derive(serde::Serialize)]
+    struct JTime {
+        sec: u64,
+        nsec: u64,
+    }
+
+    fn jtime(t: f64) -> JTime {
+        let n = nanos(t);
+        JTime {
+            sec: n / 1_000_000_000,
+            nsec: n % 1_000_000_000,
+        }
+    }
+
+    #[derive(serde::Serialize)]
+    struct JV3 {
+        x: f64,
+        y: f64,
+        z: f64,
+    }
+
+    fn jv3(v: &Vector3<f64>) -> JV3 {
+        JV3 {
+            x: v.x,
+            y: v.y,
+            z: v.z,
+        }
+    }
+
+    #[derive(serde::Serialize)]
+    struct JQuat {
+        x: f64,
+        y: f64,
+        z: f64,
+        w: f64,
+    }
+
+    fn jquat(q: &UnitQuaternion<f64>) -> JQuat {
+        JQuat {
+            x: q.i,
+            y: q.j,
+            z: q.k,
+            w: q.w,
+        }
+    }
+
+    #[derive(serde::Serialize)]
+    struct JPose {
+        timestamp: JTime,
+        position: JV3,
+        orientation: JQuat,
+    }
+
+    #[derive(serde::Serialize)]
+    struct JState {
+        timestamp: JTime,
+        position: JV3,
+        orientation: JQuat,
+        velocity: JV3,
+        angular_velocity: JV3,
+    }
+
+    #[derive(serde::Serialize)]
+    struct JTensions<'a> {
+        timestamp: JTime,
+        tensions: &'a [f64],
+        actual: &'a [f64],
+    }
+
+    #[derive(serde::Serialize)]
+    struct JContact<'a> {
+        name: &'a str,
+        force: &'a [f64],
+        commanded: &'a [f64],
+        sigma: [f64; 3],
+        world_force: [f64; 3],
+        world_moment: [f64; 3],
+    }
+
+    #[derive(serde::Serialize)]
+    struct JContacts<'a> {
+        timestamp: JTime,
+        contacts: Vec<JContact<'a>>,
+    }
+
+    #[derive(serde::Serialize)]
+    struct JOptimizer {
+        timestamp: JTime,
+        status: &'static str,
+        iterations: usize,
+        cost: f64,
+        max_sigma: f64,
+    }
+
+    #[test]
+    fn the_json_writers_match_serde_json() {
+        let opts = super::super::run::SimOptions {
+            duration: 0.02,
+            settle: 0.01,
+            preload: 0.01,
+        };
+        let mut res = super::super::run::simulate(&Hand::default_hand(), &opts).unwrap();
+        // Non-finite numbers are written as null, as serde_json does.
+        res.records[3].cost = f64::NAN;
+        res.records[4].actual_tensions[2] = f64::INFINITY;
+        let hand = &res.hand;
+        let q0 = hand.initial[hand.object].rotation;
+        for r in &res.records {
+            let t = r.t;
+            let mut b = Vec::new();
+            json_reference(&mut b, r, &q0);
+            assert_eq!(
+                b,
+                serde(&JPose {
+                    timestamp: jtime(t),
+                    position: jv3(&r.reference),
+                    orientation: jquat(&q0),
+                })
+            );
+            b.clear();
+            json_actual(&mut b, r);
+            assert_eq!(
+                b,
+                serde(&JState {
+                    timestamp: jtime(t),
+                    position: jv3(&r.position),
+                    orientation: jquat(&r.orientation),
+                    velocity: jv3(&r.velocity),
+                    angular_velocity: jv3(&r.angular_velocity),
+                })
+            );
+            b.clear();
+            json_tendons(&mut b, r);
+            assert_eq!(
+                b,
+                serde(&JTensions {
+                    timestamp: jtime(t),
+                    tensions: &r.tensions,
+                    actual: &r.actual_tensions,
+                })
+            );
+            b.clear();
+            json_contacts(&mut b, hand, &res.offsets, r);
+            let contacts = JContacts {
+                timestamp: jtime(t),
+                contacts: hand
+                    .connections
+                    .iter()
+                    .enumerate()
+                    .map(|(ci, c)| {
+                        let (o, m) = (res.offsets[ci], c.kind.components());
+                        let (f, mo) = (&r.world_force[ci], &r.world_moment[ci]);
+                        JContact {
+                            name: &c.name,
+                            force: &r.forces[o..o + m],
+                            commanded: &r.commanded[o..o + m],
+                            sigma: r.sigma[ci],
+                            world_force: [f.x, f.y, f.z],
+                            world_moment: [mo.x, mo.y, mo.z],
+                        }
+                    })
+                    .collect(),
+            };
+            assert_eq!(b, serde(&contacts));
+            b.clear();
+            json_optimizer(&mut b, r);
+            assert_eq!(
+                b,
+                serde(&JOptimizer {
+                    timestamp: jtime(t),
+                    status: r.status,
+                    iterations: r.iterations,
+                    cost: r.cost,
+                    max_sigma: r.max_sigma_commanded,
+                })
+            );
+        }
+    }
 
     fn complete(v: &serde_json::Value, path: &str) {
         match v.get("type").and_then(|t| t.as_str()) {
@@ -938,6 +1225,31 @@ mod tests {
             serde_json::from_str(r#"{"type":"object","properties":{"a":{"type":"array"}}}"#)
                 .unwrap();
         assert!(std::panic::catch_unwind(|| complete(&bad, "bad")).is_err());
+    }
+
+    #[test]
+    fn the_scene_encoder_writes_the_bytes_of_the_whole_message() {
+        let opts = super::super::run::SimOptions {
+            duration: 0.02,
+            settle: 0.01,
+            preload: 0.01,
+        };
+        let res = super::super::run::simulate(&Hand::default_hand(), &opts).unwrap();
+        let path = reference_points(&res.reference_path);
+        let mut enc = SceneEncoder::new(&res.hand, &path).unwrap();
+        let mut arrows = 0;
+        for (n, frame) in res.frames.iter().enumerate() {
+            let rec = n.checked_sub(1).map(|k| &res.records[k]);
+            let whole = scene_update(&res.hand, frame, rec, &path);
+            arrows += whole.entities.iter().map(|e| e.arrows.len()).sum::<usize>();
+            let mut slow = Vec::new();
+            whole.encode(&mut slow).unwrap();
+            let mut fast = vec![7u8];
+            enc.encode(&res.hand, frame, rec, &mut fast).unwrap();
+            assert_eq!(fast[0], 7, "appends");
+            assert!(fast[1..] == slow[..], "frame {n}");
+        }
+        assert!(arrows > 0, "the frames compared have contact arrows");
     }
 
     #[test]

@@ -56,8 +56,9 @@ pub struct Args {
     /// Simulated time (s).
     #[arg(long, default_value_t = 3.0)]
     pub duration: f64,
-    /// Output MCAP file (required unless --live).
-    #[arg(long, required_unless_present_any = ["live", "print_default"])]
+    /// Output MCAP file. Without it (and without --live) nothing is logged: the run gives its
+    /// summary and plots only.
+    #[arg(long)]
     pub out: Option<PathBuf>,
     /// Serve the run over the Foxglove WebSocket protocol at ADDR (host:port; 127.0.0.1:8765
     /// when no value is given), paced at --speed × wall-clock time.
@@ -168,7 +169,8 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
         duration: args.duration,
         ..SimOptions::default()
     };
-    let logging = Logging {
+    // Nothing to encode without a file or a server.
+    let logging = (args.out.is_some() || live.is_some()).then(|| Logging {
         options: LogOptions {
             viz_every: args.viz_every,
             compression,
@@ -176,7 +178,7 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
         },
         mcap: args.out.is_some(),
         live,
-    };
+    });
     let result = sim::simulate_logged_until(
         &hand,
         &opts,
@@ -185,7 +187,7 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
                 bar.set_position(done as u64);
             }
         },
-        Some(logging),
+        logging,
         &stop,
     );
     bar.finish_and_clear();

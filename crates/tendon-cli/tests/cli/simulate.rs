@@ -76,6 +76,18 @@ fn short_run_writes_log_plots_and_summary() {
 }
 
 #[test]
+fn without_out_or_live_nothing_is_logged() {
+    let v = json(
+        &["simulate", "--duration", "0.05", "--json", "--quiet"],
+        None,
+    );
+    assert_eq!(v["control_steps"], 50, "{v}");
+    assert!(v["out"].is_null(), "{v}");
+    // No logging thread ran: nothing was encoded.
+    assert_eq!(v["logging_wall_s"], 0.0, "{v}");
+}
+
+#[test]
 fn bad_input_exits_2_with_one_line() {
     let dir = scratch("simulate-bad");
     let out = dir.join("run.mcap").display().to_string();
