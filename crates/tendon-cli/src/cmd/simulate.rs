@@ -14,12 +14,19 @@
 //! `iteration_cap_steps`, `infeasible_steps`, `free_parameters`, `flexor_mean` (tendons 1, 3
 //! of the last finger), `antagonist_mean` (its tendons 2, 4, 6, 7, 8), `tendon5_mean`,
 //! `max_penetration_m`, `reference_residual`, plus `out` (the MCAP file or `null`), `plots`
-//! (the files written) and `live` (the server address or `null`).
+//! (the files written), `live` (the server address or `null`) and `interrupted` (Ctrl-C stopped
+//! the run; its figures cover the steps simulated).
+//!
+//! Ctrl-C stops the run at the next control step: the MCAP file of the steps simulated is
+//! finished and written (a valid, shorter log), the plots and the summary follow, the live
+//! server is stopped, one line on stderr says so and the exit status is 130. A second Ctrl-C
+//! exits at once (130) without writing the files.
 //! Wall-clock figures appear only here, never in the MCAP file, which is byte-identical for
 //! identical inputs.
 
 use crate::Global;
 use crate::failure::CliError;
+use crate::interrupt;
 use crate::output::{print_json, write_file};
 use crate::progress;
 use std::path::PathBuf;
@@ -31,6 +38,11 @@ pub const DEFAULT_LIVE: &str = "127.0.0.1:8765";
 
 /// Arguments of `tendon simulate`.
 #[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Ctrl-C stops the run at the next control step: the MCAP file (--out) of the steps \
+simulated is finished and written, plots and summary follow, the --live server stops, and the exit \
+status is 130 (\"interrupted\": true in --json). A second Ctrl-C exits at once, writing nothing."
+)]
 pub struct Args {
     /// Hand description (TOML, keys in docs/hand.md); the bundled default hand when absent.
     #[arg(long)]
@@ -44,8 +56,9 @@ pub struct Args {
     /// Simulated time (s).
     #[arg(long, default_value_t = 3.0)]
     pub duration: f64,
-    /// Output MCAP file (required unless --live).
-    #[arg(long, required_unless_present_any = ["live", "print_default"])]
+    /// Output MCAP file. Without it (and without --live) nothing is logged: the run gives its
+    /// summary and plots only.
+    #[arg(long)]
     pub out: Option<PathBuf>,
     /// Serve the run over the Foxglove WebSocket protocol at ADDR (host:port; 127.0.0.1:8765
     /// when no value is given), paced at --speed × wall-clock time.
@@ -120,6 +133,8 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
         tendon_core::io::check_writable(dir, true)?;
     }
     let live_addr = args.live.as_deref().map(live_addr).transpose()?;
+    // From here on, Ctrl-C stops the run at its next step and the files are still finished.
+    let stop = interrupt::watch()?;
     let (spec, text) = match &args.hand {
         Some(p) => {
             let text = std::fs::read_to_string(p)
@@ -154,7 +169,8 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
         duration: args.duration,
         ..SimOptions::default()
     };
-    let logging = Logging {
+    // Nothing to encode without a file or a server.
+    let logging = (args.out.is_some() || live.is_some()).then(|| Logging {
         options: LogOptions {
             viz_every: args.viz_every,
             compression,
@@ -162,8 +178,8 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
         },
         mcap: args.out.is_some(),
         live,
-    };
-    let result = sim::simulate_logged(
+    });
+    let result = sim::simulate_logged_until(
         &hand,
         &opts,
         &mut |done, _| {
@@ -171,7 +187,8 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
                 bar.set_position(done as u64);
             }
         },
-        Some(logging),
+        logging,
+        &stop,
     );
     bar.finish_and_clear();
     let live_url = server.map(|(s, addr, _ctx)| {
@@ -218,6 +235,14 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
             s.loop_real_time_factor,
             out_name.as_deref().unwrap_or("no file")
         );
+    }
+    if s.interrupted {
+        return Err(CliError::interrupted(format!(
+            "interrupted at t = {:.3} s ({} of {steps} control steps); wrote {}",
+            s.duration,
+            s.control_steps,
+            out_name.as_deref().unwrap_or("no file")
+        )));
     }
     Ok(())
 }
