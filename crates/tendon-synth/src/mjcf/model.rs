@@ -159,7 +159,7 @@ impl MjcfDesign {
     }
 
     /// Wrap-site distance of tendon j at joint i (m): inside `(r, r / sin(h/2))`.
-    fn site_distance(&self, j: usize, i: usize, ratio: f64) -> f64 {
+    pub(super) fn site_distance(&self, j: usize, i: usize, ratio: f64) -> f64 {
         self.matrix[j][i].abs() * (0.5 * (1.0 + ratio)).min(2.0)
     }
 
