@@ -4,7 +4,9 @@
 //!
 //! The graph is read from the source text: every path `crate::m…` (also inside `use crate::{…}`
 //! groups) and every `super::` that climbs to the crate root, outside comments, is an edge from
-//! the file's top-level module to `m`.
+//! the file's top-level module to `m`. Unit-test modules (`#[cfg(test)] mod … { … }`) are left
+//! out: a test may drive the module it tests through a higher one (the log's tests simulate a
+//! run to get records to encode), which is no dependency of the built crate.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -44,6 +46,43 @@ fn code_only(text: &str) -> String {
         }
         out.push('\n');
     }
+    out
+}
+
+/// `code` (from [`code_only`]) without its `#[cfg(test)]` modules: from the attribute to the
+/// brace that closes the module's body.
+fn without_tests(code: &str) -> String {
+    let mut out = String::with_capacity(code.len());
+    let mut rest = code;
+    while let Some(at) = rest.find("#[cfg(test)]") {
+        out.push_str(&rest[..at]);
+        let after = &rest[at..];
+        let item_end = after.find(['{', ';']).unwrap_or(after.len());
+        let item = &after[..item_end];
+        if !item.contains("mod ") || !after[item_end..].starts_with('{') {
+            // Not a module with a body: keep the attribute and go on after it.
+            out.push_str("#[cfg(test)]");
+            rest = &after["#[cfg(test)]".len()..];
+            continue;
+        }
+        let mut depth = 0;
+        let mut end = after.len();
+        for (i, c) in after[item_end..].char_indices() {
+            match c {
+                '{' => depth += 1,
+                '}' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        end = item_end + i + 1;
+                        break;
+                    }
+                }
+                _ => {}
+            }
+        }
+        rest = &after[end..];
+    }
+    out.push_str(rest);
     out
 }
 
@@ -130,7 +169,7 @@ fn graph(files: &[(PathBuf, String)]) -> Graph {
         let depth = path.components().count();
         let is_mod_file = path.file_name().is_some_and(|f| f == "mod.rs");
         let climbs = if is_mod_file { depth - 1 } else { depth };
-        for to in targets(&code_only(text), climbs) {
+        for to in targets(&without_tests(&code_only(text)), climbs) {
             if to != from && modules.contains(&to) {
                 g.get_mut(&from).expect("module listed").insert(to);
             }
@@ -253,13 +292,18 @@ fn the_reader_finds_the_edges_it_should() {
         ),
         ("a/inner.rs", "use super::super::c::Z; use super::Local;"),
         ("b.rs", "fn f() { super::c::g() }"),
-        ("c.rs", "use crate::error::E;"),
+        (
+            "c.rs",
+            "use crate::error::E;\n#[cfg(test)]\nmod tests {\n    use crate::a::X;\n    fn t() { if x { crate::b::f() } }\n}\n#[cfg(test)]\nuse crate::d::Y;",
+        ),
         ("d.rs", ""),
     ]));
     let edges = |m: &str| g[m].iter().cloned().collect::<Vec<_>>();
     assert_eq!(edges("a"), ["b", "c"]);
     assert_eq!(edges("b"), ["c"]);
-    assert!(edges("c").is_empty() && edges("d").is_empty());
+    // c's test module uses a and b (left out); its test-only `use` of d is no module (kept).
+    assert_eq!(edges("c"), ["d"]);
+    assert!(edges("d").is_empty());
     assert_eq!(find_cycle(&g), None);
 }
 

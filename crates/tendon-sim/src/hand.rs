@@ -446,31 +446,8 @@ fn roll(
 ) -> ContactCoords {
     let steps = 200;
     let h = 1.0 / steps as f64;
-    let f = |c: &ContactCoords| {
-        montana::rates(
-            &si.surface.local(c.alpha_i),
-            &sk.surface.local(c.alpha_k),
-            c.psi,
-            omega,
-        )
-    };
-    let add = |c: &ContactCoords, r: &montana::CoordRates, s: f64| ContactCoords {
-        alpha_i: c.alpha_i + r.alpha_i * s,
-        alpha_k: c.alpha_k + r.alpha_k * s,
-        psi: c.psi + r.psi * s,
-    };
-    for _ in 0..steps {
-        let k1 = f(&c);
-        let k2 = f(&add(&c, &k1, h / 2.0));
-        let k3 = f(&add(&c, &k2, h / 2.0));
-        let k4 = f(&add(&c, &k3, h));
-        c = ContactCoords {
-            alpha_i: c.alpha_i
-                + (k1.alpha_i + 2.0 * k2.alpha_i + 2.0 * k3.alpha_i + k4.alpha_i) * h / 6.0,
-            alpha_k: c.alpha_k
-                + (k1.alpha_k + 2.0 * k2.alpha_k + 2.0 * k3.alpha_k + k4.alpha_k) * h / 6.0,
-            psi: c.psi + (k1.psi + 2.0 * k2.psi + 2.0 * k3.psi + k4.psi) * h / 6.0,
-        };
+    for n in 0..steps {
+        c = montana::rk4_step(si, sk, &c, &|_| omega, n as f64 * h, h);
     }
     c
 }

@@ -78,6 +78,42 @@ fn pinv_sym2(a: &Matrix2<f64>) -> Matrix2<f64> {
     }
 }
 
+/// One classical Runge–Kutta (RK4) step of Montana's equations (14) from `c` at time `t` over
+/// `h` (s), for the rolling velocity `omega(t)` (in {C_i}) of k on the surfaces `si`, `sk`.
+pub fn rk4_step(
+    si: &PlacedSurface,
+    sk: &PlacedSurface,
+    c: &ContactCoords,
+    omega: &impl Fn(f64) -> Vector2<f64>,
+    t: f64,
+    h: f64,
+) -> ContactCoords {
+    let f = |c: &ContactCoords, t: f64| {
+        rates(
+            &si.surface.local(c.alpha_i),
+            &sk.surface.local(c.alpha_k),
+            c.psi,
+            omega(t),
+        )
+    };
+    let add = |c: &ContactCoords, r: &CoordRates, s: f64| ContactCoords {
+        alpha_i: c.alpha_i + r.alpha_i * s,
+        alpha_k: c.alpha_k + r.alpha_k * s,
+        psi: c.psi + r.psi * s,
+    };
+    let k1 = f(c, t);
+    let k2 = f(&add(c, &k1, h / 2.0), t + h / 2.0);
+    let k3 = f(&add(c, &k2, h / 2.0), t + h / 2.0);
+    let k4 = f(&add(c, &k3, h), t + h);
+    ContactCoords {
+        alpha_i: c.alpha_i
+            + (k1.alpha_i + 2.0 * k2.alpha_i + 2.0 * k3.alpha_i + k4.alpha_i) * h / 6.0,
+        alpha_k: c.alpha_k
+            + (k1.alpha_k + 2.0 * k2.alpha_k + 2.0 * k3.alpha_k + k4.alpha_k) * h / 6.0,
+        psi: c.psi + (k1.psi + 2.0 * k2.psi + 2.0 * k3.psi + k4.psi) * h / 6.0,
+    }
+}
+
 /// Montana's equations (14): rates of (α_i, α_k, ψ) for the rolling angular velocity
 /// `omega = (ω_x, ω_y)` of k relative to i in {C_i}.
 pub fn rates(gi: &LocalGeometry, gk: &LocalGeometry, psi: f64, omega: Vector2<f64>) -> CoordRates {
@@ -141,35 +177,11 @@ mod tests {
         t_end: f64,
         steps: usize,
     ) -> Vec<ContactCoords> {
-        let f = |c: &ContactCoords, t: f64| {
-            rates(
-                &si.surface.local(c.alpha_i),
-                &sk.surface.local(c.alpha_k),
-                c.psi,
-                omega(t),
-            )
-        };
-        let add = |c: &ContactCoords, r: &CoordRates, h: f64| ContactCoords {
-            alpha_i: c.alpha_i + r.alpha_i * h,
-            alpha_k: c.alpha_k + r.alpha_k * h,
-            psi: c.psi + r.psi * h,
-        };
         let h = t_end / steps as f64;
         let mut out = vec![c0];
         let mut c = c0;
         for n in 0..steps {
-            let t = n as f64 * h;
-            let k1 = f(&c, t);
-            let k2 = f(&add(&c, &k1, h / 2.0), t + h / 2.0);
-            let k3 = f(&add(&c, &k2, h / 2.0), t + h / 2.0);
-            let k4 = f(&add(&c, &k3, h), t + h);
-            c = ContactCoords {
-                alpha_i: c.alpha_i
-                    + (k1.alpha_i + 2.0 * k2.alpha_i + 2.0 * k3.alpha_i + k4.alpha_i) * h / 6.0,
-                alpha_k: c.alpha_k
-                    + (k1.alpha_k + 2.0 * k2.alpha_k + 2.0 * k3.alpha_k + k4.alpha_k) * h / 6.0,
-                psi: c.psi + (k1.psi + 2.0 * k2.psi + 2.0 * k3.psi + k4.psi) * h / 6.0,
-            };
+            c = rk4_step(si, sk, &c, &omega, n as f64 * h, h);
             out.push(c);
         }
         out
