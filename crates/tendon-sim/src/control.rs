@@ -202,15 +202,21 @@ impl Controller {
         reference: &Reference,
         k: usize,
     ) -> Result<&TensionSolution> {
+        self.step_towards(sys, st, gbar, &reference.states[k], &reference.acc[k])
+    }
+
+    /// [`Controller::step`] towards the reference states `states` (θ^r, θ̇^r) and accelerations
+    /// `acc` (θ̈^r, [linear, angular] per body) of this step.
+    pub fn step_towards(
+        &mut self,
+        sys: &System,
+        st: &State,
+        gbar: &SparseGbar,
+        states: &[BodyState],
+        acc: &[[Vector3<f64>; 2]],
+    ) -> Result<&TensionSolution> {
         let spec = &sys.hand.spec.control;
-        let fb = computed_torque(
-            sys,
-            &st.bodies,
-            &reference.states[k],
-            &reference.acc[k],
-            spec.kp,
-            spec.kv,
-        );
+        let fb = computed_torque(sys, &st.bodies, states, acc, spec.kp, spec.kv);
         self.distribute(sys, gbar, &fb)?;
         // Warm start on the line through the last two minimizers, y_k + (y_k − y_(k−1)): E
         // and f̄_p move smoothly from step to step.

@@ -89,7 +89,9 @@ pub struct Summary {
     pub loop_real_time_factor: f64,
     /// Wall-clock time of the control loop (s).
     pub loop_wall_s: f64,
-    /// Wall-clock time of the setup: model, reference (33), controller, preload (s).
+    /// Wall-clock time of the setup: model, controller, preload (s); the reference (33) is
+    /// integrated on a thread of its own meanwhile and during the loop, which waits only for
+    /// steps not yet integrated (that wait counts in [`Summary::loop_wall_s`]).
     pub setup_wall_s: f64,
     /// Wall-clock time the logging thread spent encoding and writing (s; in parallel with the
     /// loop, 0 without a log).

@@ -26,9 +26,12 @@
 
 use super::contact;
 use super::rigid::{self, BodyState, rotation_vector, world_inertia};
-use super::system::System;
+use super::sparse::SparseGbar;
+use super::system::{State, System};
 use super::trajectory::Ellipse;
-use nalgebra::{Isometry3, Matrix3, Translation3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use std::sync::mpsc::{Receiver, sync_channel};
+use std::thread::JoinHandle;
 use tendon_core::error::{Result, TendonError};
 use tendon_core::linalg::blocktri::BlockTridiagonal;
 use tendon_core::linalg::kernels::{simd_available, with_simd};
@@ -44,6 +47,13 @@ const KEPT: usize = 17;
 
 /// Gain λ_n of the posture task in the self-motion of each finger (1/s).
 pub const POSTURE_GAIN: f64 = 5.0;
+
+/// The acceleration θ̈^r of one body: [linear (m/s²), angular (rad/s²)].
+pub type BodyAcc = [Vector3<f64>; 2];
+
+/// One step of (33) as [`Builder::step`] gives it: the body states at t_k and the largest
+/// constraint residual met there (m or rad).
+pub type Step = (Vec<BodyState>, f64);
 
 /// Reference states (poses and twists) and accelerations at every control step.
 #[derive(Debug, Clone, PartialEq)]
@@ -127,40 +137,88 @@ fn simd_if<R>(simd: bool, f: impl FnOnce() -> R) -> R {
     if simd { with_simd(f) } else { f() }
 }
 
-/// Integrates (33) for `steps` control periods of length `dt` along the trajectory.
-pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Reference> {
-    let hand = &sys.hand;
-    let nf = hand.spec.finger.count;
-    let obj = hand.object;
-    let mut st = sys.initial_state();
-    let q0 = st.bodies[obj].pose.rotation;
-    let mut g = sys.empty_gbar();
-    let mut geoms = Vec::new();
-    let mut res = Vec::new();
-    let lambda = 0.2 / dt;
-    let mut states = Vec::with_capacity(steps + 1);
-    let mut max_residual: f64 = 0.0;
-    let mut residuals = Vec::with_capacity(steps + 1);
-    let weights: Vec<Weights> = (0..3 * nf)
-        .map(|j| {
-            let body = &hand.bodies[j];
-            Weights {
-                inv_sqrt_mass: 1.0 / body.mass.sqrt(),
-                sqrt_mass: body.mass.sqrt(),
-                inv_sqrt_inertia: body.inertia.map(|v| 1.0 / v.sqrt()),
-                sqrt_inertia: body.inertia.map(f64::sqrt),
-                rot0_t: hand.initial[j]
-                    .rotation
-                    .to_rotation_matrix()
-                    .matrix()
-                    .transpose(),
-            }
-        })
-        .collect();
-    // A Aᵀ of a finger, reused: every block in use is overwritten at every finger-step.
-    let mut aat = BlockTridiagonal::<CONNS, ROWS>::default();
-    let simd = simd_available();
-    for k in 0..=steps {
+/// The integration of (33) one control step at a time: what [`build`] runs to the end, and
+/// [`Ahead`] on a thread of its own.
+pub struct Builder<'a> {
+    sys: &'a System,
+    traj: &'a Ellipse,
+    dt: f64,
+    /// The next step to integrate.
+    k: usize,
+    st: State,
+    q0: UnitQuaternion<f64>,
+    g: SparseGbar,
+    geoms: Vec<contact::ContactGeom>,
+    res: Vec<f64>,
+    lambda: f64,
+    weights: Vec<Weights>,
+    /// A Aᵀ of a finger, reused: every block in use is overwritten at every finger-step.
+    aat: BlockTridiagonal<CONNS, ROWS>,
+    simd: bool,
+}
+
+impl<'a> Builder<'a> {
+    /// Starts (33) at the initial state of `sys` on the trajectory `traj`, control period `dt` (s).
+    pub fn new(sys: &'a System, traj: &'a Ellipse, dt: f64) -> Builder<'a> {
+        let hand = &sys.hand;
+        let nf = hand.spec.finger.count;
+        let st = sys.initial_state();
+        let q0 = st.bodies[hand.object].pose.rotation;
+        let weights: Vec<Weights> = (0..3 * nf)
+            .map(|j| {
+                let body = &hand.bodies[j];
+                Weights {
+                    inv_sqrt_mass: 1.0 / body.mass.sqrt(),
+                    sqrt_mass: body.mass.sqrt(),
+                    inv_sqrt_inertia: body.inertia.map(|v| 1.0 / v.sqrt()),
+                    sqrt_inertia: body.inertia.map(f64::sqrt),
+                    rot0_t: hand.initial[j]
+                        .rotation
+                        .to_rotation_matrix()
+                        .matrix()
+                        .transpose(),
+                }
+            })
+            .collect();
+        Builder {
+            sys,
+            traj,
+            dt,
+            k: 0,
+            st,
+            q0,
+            g: sys.empty_gbar(),
+            geoms: Vec::new(),
+            res: Vec::new(),
+            lambda: 0.2 / dt,
+            weights,
+            aat: BlockTridiagonal::default(),
+            simd: simd_available(),
+        }
+    }
+
+    /// Integrates the next step k (from 0): the body states θ^r, θ̇^r at t_k = k dt and the
+    /// largest constraint residual met there; an error at a singular posture.
+    pub fn step(&mut self) -> Result<Step> {
+        let Builder {
+            sys,
+            traj,
+            dt,
+            k,
+            st,
+            q0,
+            g,
+            geoms,
+            res,
+            lambda,
+            weights,
+            aat,
+            simd,
+        } = self;
+        let (sys, traj, dt, k, q0, lambda, simd) = (*sys, *traj, *dt, *k, *q0, *lambda, *simd);
+        let hand = &sys.hand;
+        let nf = hand.spec.finger.count;
+        let obj = hand.object;
         let mut step_residual: f64 = 0.0;
         let s = traj.sample(k as f64 * dt);
         st.bodies[obj] = BodyState {
@@ -168,8 +226,8 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
             v: s.v,
             w: Vector3::zeros(),
         };
-        sys.geometries(&st, &mut geoms);
-        sys.gbar_connections(&st, &geoms, &mut g);
+        sys.geometries(st, geoms);
+        sys.gbar_connections(st, geoms, g);
         for f in 0..nf {
             let conns = 4 * f..4 * f + 4;
             let (c0, c1) = (
@@ -179,9 +237,8 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
             res.clear();
             for c in conns {
                 let conn = &hand.connections[c];
-                residual(conn.kind, conn.body_k == obj, &geoms[c], &mut res);
+                residual(conn.kind, conn.body_k == obj, &geoms[c], res);
             }
-            max_residual = res.iter().fold(max_residual, |a, r| a.max(r.abs()));
             step_residual = res.iter().fold(step_residual, |a, r| a.max(r.abs()));
             debug_assert_eq!(
                 c1 - c0,
@@ -301,8 +358,7 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
                 body.w = ia * Vector3::new(z[3], z[4], z[5]);
             }
         }
-        states.push(st.bodies.clone());
-        residuals.push(step_residual);
+        let states = st.bodies.clone();
         // Roll the contacts (the geometry is that of this step, with the relative angular
         // velocity of the new twists) and move the phalanges over one period.
         for ((c, gm), co) in hand
@@ -318,23 +374,56 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
         for b in st.bodies.iter_mut().take(3 * nf) {
             rigid::advance_pose(b, dt);
         }
+        self.k += 1;
+        Ok((states, step_residual))
     }
+}
+
+/// θ̈^r at step k of `states` (steps 0..=`steps`, period `dt`) into `out`, one [linear, angular]
+/// pair per body: central differences of the twists, one-sided at both ends; the object's
+/// from the trajectory.
+pub fn acceleration(
+    traj: &Ellipse,
+    obj: usize,
+    states: &[Vec<BodyState>],
+    k: usize,
+    steps: usize,
+    dt: f64,
+    out: &mut Vec<[Vector3<f64>; 2]>,
+) {
+    let (a, b) = (k.saturating_sub(1), (k + 1).min(steps));
+    let span = (b - a) as f64 * dt;
+    out.clear();
+    out.extend((0..states[k].len()).map(|j| {
+        if j == obj {
+            [traj.sample(k as f64 * dt).a, Vector3::zeros()]
+        } else {
+            [
+                (states[b][j].v - states[a][j].v) / span,
+                (states[b][j].w - states[a][j].w) / span,
+            ]
+        }
+    }));
+}
+
+/// Integrates (33) for `steps` control periods of length `dt` along the trajectory.
+pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Reference> {
+    let mut builder = Builder::new(sys, traj, dt);
+    let mut states = Vec::with_capacity(steps + 1);
+    let mut residuals = Vec::with_capacity(steps + 1);
+    let mut max_residual: f64 = 0.0;
+    for _ in 0..=steps {
+        let (s, r) = builder.step()?;
+        states.push(s);
+        residuals.push(r);
+        max_residual = max_residual.max(r);
+    }
+    let obj = sys.hand.object;
     let acc = (0..=steps)
         .map(|k| {
-            let (a, b) = (k.saturating_sub(1), (k + 1).min(steps));
-            let span = (b - a) as f64 * dt;
-            (0..sys.bodies())
-                .map(|j| {
-                    if j == obj {
-                        [traj.sample(k as f64 * dt).a, Vector3::zeros()]
-                    } else {
-                        [
-                            (states[b][j].v - states[a][j].v) / span,
-                            (states[b][j].w - states[a][j].w) / span,
-                        ]
-                    }
-                })
-                .collect()
+            let mut out = Vec::new();
+            acceleration(traj, obj, &states, k, steps, dt, &mut out);
+            out
         })
         .collect();
     Ok(Reference {
@@ -344,6 +433,114 @@ pub fn build(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Refe
         max_residual,
         residuals,
     })
+}
+
+/// The reference (33) integrated on a thread of its own while the loop runs: the loop waits
+/// only for steps not yet integrated. The same numbers as [`build`].
+pub struct Ahead {
+    rx: Option<Receiver<Result<Step>>>,
+    handle: Option<JoinHandle<()>>,
+    traj: Ellipse,
+    obj: usize,
+    steps: usize,
+    dt: f64,
+    states: Vec<Vec<BodyState>>,
+    acc: Vec<[Vector3<f64>; 2]>,
+    max_residual: f64,
+}
+
+impl Ahead {
+    /// Starts integrating (33) for `steps` control periods of length `dt` (s) on a new thread.
+    pub fn spawn(sys: &System, traj: &Ellipse, steps: usize, dt: f64) -> Result<Ahead> {
+        // Never full: the thread runs ahead by at most the whole run.
+        let (tx, rx) = sync_channel(steps + 1);
+        let (sys_own, traj_own) = (sys.clone(), traj.clone());
+        let handle = std::thread::Builder::new()
+            .name("tendon-reference".into())
+            .spawn(move || {
+                let mut builder = Builder::new(&sys_own, &traj_own, dt);
+                for _ in 0..=steps {
+                    let step = builder.step();
+                    let failed = step.is_err();
+                    // A closed channel: the loop has stopped and needs no more steps.
+                    if tx.send(step).is_err() || failed {
+                        return;
+                    }
+                }
+            })
+            .map_err(|e| TendonError::Solver(format!("cannot start the reference thread: {e}")))?;
+        Ok(Ahead {
+            rx: Some(rx),
+            handle: Some(handle),
+            traj: traj.clone(),
+            obj: sys.hand.object,
+            steps,
+            dt,
+            states: Vec::with_capacity(steps + 1),
+            acc: Vec::new(),
+            max_residual: 0.0,
+        })
+    }
+
+    /// Waits until step `k` is integrated.
+    fn reach(&mut self, k: usize) -> Result<()> {
+        while self.states.len() <= k {
+            let next = self.rx.as_ref().map(|rx| rx.recv());
+            match next {
+                Some(Ok(Ok((s, r)))) => {
+                    self.states.push(s);
+                    self.max_residual = self.max_residual.max(r);
+                }
+                Some(Ok(Err(e))) => {
+                    self.rx = None;
+                    return Err(e);
+                }
+                _ => {
+                    return Err(TendonError::Solver(format!(
+                        "the reference (33) stopped before step {k}"
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The body states θ^r, θ̇^r at step `k` (waits for them).
+    pub fn states(&mut self, k: usize) -> Result<&[BodyState]> {
+        self.reach(k)?;
+        Ok(&self.states[k])
+    }
+
+    /// The states and the accelerations θ̈^r at step `k` (waits for step k + 1, which the
+    /// central difference needs).
+    pub fn at(&mut self, k: usize) -> Result<(&[BodyState], &[BodyAcc])> {
+        self.reach((k + 1).min(self.steps))?;
+        acceleration(
+            &self.traj,
+            self.obj,
+            &self.states,
+            k,
+            self.steps,
+            self.dt,
+            &mut self.acc,
+        );
+        Ok((&self.states[k], &self.acc))
+    }
+
+    /// The largest constraint residual of the steps integrated so far (m or rad).
+    pub fn max_residual(&self) -> f64 {
+        self.max_residual
+    }
+}
+
+impl Drop for Ahead {
+    fn drop(&mut self) {
+        // Closing the channel stops the thread at its next step.
+        self.rx = None;
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
 }
 
 #[cfg(test)]

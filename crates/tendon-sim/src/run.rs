@@ -1,5 +1,5 @@
-//! The simulation loop: reference (33), then per control period the controller (34)-(36)
-//! followed by `control.substeps` dynamics steps (17) with the penalty contacts (8)-(10), the
+//! The simulation loop: the reference (33) on a thread of its own ([`Ahead`], running ahead
+//! of the loop), per control period the controller (34)-(36) followed by `control.substeps` dynamics steps (17) with the penalty contacts (8)-(10), the
 //! elastic tendons (6)-(7) and the rolling contacts (14).
 //!
 //! Step and stability: the default hand runs its dynamics at the control rate (1 kHz, one
@@ -13,7 +13,7 @@ use super::control::Controller;
 use super::hand::Hand;
 use super::log::{Live, LogOptions, LogOutput, Logger};
 pub use super::record::{Frame, SimResult, StepRecord, Summary};
-use super::reference::{self, Reference};
+use super::reference::{Ahead, Reference};
 use super::system::{State, System};
 use super::trajectory::Ellipse;
 use nalgebra::Vector3;
@@ -171,14 +171,15 @@ pub fn simulate_logged_until(
         spec: spec.trajectory.clone(),
         start: st.bodies[hand.object].position(),
     };
-    let reference: Reference = reference::build(&sys, &traj, steps, dt)?;
+    // The reference (33) is integrated on its own thread, ahead of the loop that reads it.
+    let mut reference = Ahead::spawn(&sys, &traj, steps, dt)?;
     let mut ctl = Controller::new(&sys, &st)?;
     let mut sc = sys.scratch();
     // Load the springs first: hold the initial pose (zero reference velocity and acceleration)
     // for `opts.preload` seconds, unlogged, so that t = 0 starts from the loaded grasp.
     let hold = Reference {
         dt,
-        states: vec![reference.states[0].clone()],
+        states: vec![reference.states(0)?.to_vec()],
         acc: vec![vec![[Vector3::zeros(); 2]; sys.bodies()]],
         max_residual: 0.0,
         residuals: vec![0.0],
@@ -194,11 +195,9 @@ pub fn simulate_logged_until(
             sys.step(&mut st, &mut sc, h);
         }
     }
-    let reference_path: Vec<Vector3<f64>> = reference
-        .states
-        .iter()
-        .map(|s| s[hand.object].position())
-        .collect();
+    // The object's reference is the trajectory itself: (33) moves the fingers only.
+    let reference_path: Vec<Vector3<f64>> =
+        (0..=steps).map(|k| traj.sample(k as f64 * dt).p).collect();
     let mut log = match logging {
         Some(l) => Some(spawn_logger(
             hand,
@@ -256,7 +255,8 @@ pub fn simulate_logged_until(
             max_pen = max_pen.max(-g.disp.z);
         }
         let contact_points: Vec<Vector3<f64>> = sc.geometry().0.iter().map(|g| g.p_k).collect();
-        let sol = ctl.step(&sys, &st, sc.geometry().1, &reference, k)?;
+        let (ref_states, ref_acc) = reference.at(k)?;
+        let sol = ctl.step_towards(&sys, &st, sc.geometry().1, ref_states, ref_acc)?;
         let el = t0.elapsed().as_secs_f64() * 1e6;
         solve_total += el;
         solve_max = solve_max.max(el);
@@ -304,7 +304,7 @@ pub fn simulate_logged_until(
             )));
         }
         let t = (k + 1) as f64 * dt;
-        let rpos = reference.states[k + 1][obj].position();
+        let rpos = reference.states(k + 1)?[obj].position();
         let frame = Frame {
             t,
             poses: st.bodies.iter().map(|b| b.pose).collect(),
@@ -361,7 +361,7 @@ pub fn simulate_logged_until(
         solve_max,
         ctl.free(),
         max_pen,
-        &reference,
+        reference.max_residual(),
         sub,
     );
     summary.loop_wall_s = loop_wall;
@@ -392,7 +392,7 @@ fn summarize(
     solve_max: f64,
     free: usize,
     max_pen: f64,
-    reference: &Reference,
+    reference_residual: f64,
     sub: usize,
 ) -> Summary {
     let err: Vec<(f64, f64)> = records
@@ -461,6 +461,6 @@ fn summarize(
         antagonist_mean: mean(&[1, 3, 5, 6, 7]),
         tendon5_mean: mean(&[4]),
         max_penetration_m: max_pen,
-        reference_residual: reference.max_residual,
+        reference_residual,
     }
 }
