@@ -9,8 +9,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tendon_sim::control::Controller;
+use tendon_sim::dynamics::System;
 use tendon_sim::reference::{self, Reference};
-use tendon_sim::system::System;
 use tendon_sim::trajectory::Ellipse;
 use tendon_sim::{
     Compression, Hand, LogOptions, Logging, SimOptions, mcap_bytes, simulate, simulate_logged,

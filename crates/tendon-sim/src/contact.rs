@@ -3,9 +3,9 @@
 //! (a separating contact carries no force), its wrenches (10), and the rolling update of the
 //! contact coordinates by Montana's equations (14)-(15).
 
-use super::hand::Connection;
+use super::bodies::{BodyState, rotation_vector};
+use super::hand::RollingContact;
 use super::montana::{self, flip};
-use super::rigid::{BodyState, rotation_vector};
 use super::surface::LocalGeometry;
 use nalgebra::{Matrix3, Vector2, Vector3};
 use tendon_core::model::ConnectionKind;
@@ -39,7 +39,7 @@ fn pose_of(bodies: &[BodyState], b: Option<usize>) -> Option<&BodyState> {
 
 /// Evaluates the connection `c` at the state `bodies` with contact coordinates `coords`.
 pub fn geometry(
-    c: &Connection,
+    c: &RollingContact,
     bodies: &[BodyState],
     coords: &montana::ContactCoords,
 ) -> ContactGeom {
@@ -86,7 +86,7 @@ pub struct Damping {
 
 impl Damping {
     /// From the connection parameters and the reduced mass `m` and inertia `i` of its bodies.
-    pub fn new(c: &Connection, m: f64, i: f64) -> Self {
+    pub fn new(c: &RollingContact, m: f64, i: f64) -> Self {
         let z = 2.0 * c.params.damping_ratio;
         Damping {
             normal: z * (c.params.normal_stiffness * m).sqrt(),
@@ -99,7 +99,7 @@ impl Damping {
 /// The penalty force on body k in {C_i}: `[f_x, f_y, f_z, moments...]` in the order of the
 /// connection kind (length [`ConnectionKind::size`], the rest zero). Zero when the contact
 /// separates (`d_z > 0`); the normal force never pulls.
-pub fn penalty(c: &Connection, d: &Damping, g: &ContactGeom) -> [f64; 5] {
+pub fn penalty(c: &RollingContact, d: &Damping, g: &ContactGeom) -> [f64; 5] {
     let mut out = [0.0; 5];
     if g.disp.z > 0.0 {
         return out;

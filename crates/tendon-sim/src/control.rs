@@ -14,10 +14,10 @@
 //! line through the last two minimizers, 2 y_k − y_(k−1) (on the default hand 0.69 Newton
 //! steps per control step, against 2.0 from y_k itself).
 
+use super::bodies::{BodyState, rotation_vector, world_inertia};
+use super::dynamics::{State, System};
 use super::reference::Reference;
-use super::rigid::{BodyState, rotation_vector, world_inertia};
 use super::sparse::{Envelope, SparseGbar};
-use super::system::{State, System};
 use nalgebra::{DVector, Vector3};
 use tendon_core::error::{Result, TendonError};
 use tendon_core::linalg::rank_tolerance;

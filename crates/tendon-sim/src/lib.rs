@@ -10,7 +10,7 @@
 //! - [`montana`]: the rolling equations and the forward kinematics of a contact;
 //! - [`hand`]: the TOML hand description (schema there; [`hand::DEFAULT_HAND`] is bundled) and
 //!   the model built from it;
-//! - [`rigid`], [`contact`], [`tendons`], [`system`]: bodies, penalty contacts, tendon routes,
+//! - [`bodies`], [`contact`], [`tendons`], [`dynamics`]: bodies, penalty contacts, tendon routes,
 //!   the assembled Ḡ, K̄ and the dynamics step;
 //! - [`trajectory`], [`mod@reference`], [`control`]: the ellipse, (33), and (34)-(36) (the
 //!   Cholesky factorizations they solve with are generic numerics in
@@ -21,19 +21,19 @@
 //! Coordinates: the twist of every body is that of its barycentric frame expressed in the palm
 //! frame {P} (θ̇_j = (v_j, ω_j)), its wrench the force and the moment about the barycentre in
 //! {P}; the paper's body-frame components differ by the adjoint of the body pose only.
+pub mod bodies;
 pub mod contact;
 pub mod control;
+pub mod dynamics;
 pub mod hand;
 pub mod log;
 pub mod montana;
 pub mod plot;
 pub mod record;
 pub mod reference;
-pub mod rigid;
 pub mod run;
 pub mod sparse;
 pub mod surface;
-pub mod system;
 pub mod tendons;
 pub mod trajectory;
 

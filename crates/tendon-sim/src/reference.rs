@@ -24,10 +24,10 @@
 //! reaches a singular posture (dependent kept rows, [`SINGULAR_RATIO`]) makes the build return
 //! an error naming the finger and the time.
 
+use super::bodies::{self, BodyState, rotation_vector, world_inertia};
 use super::contact;
-use super::rigid::{self, BodyState, rotation_vector, world_inertia};
+use super::dynamics::{State, System};
 use super::sparse::SparseGbar;
-use super::system::{State, System};
 use super::trajectory::Ellipse;
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use std::sync::mpsc::{Receiver, sync_channel};
@@ -372,7 +372,7 @@ impl<'a> Builder<'a> {
             contact::advance(c.kind, gm, co, dt);
         }
         for b in st.bodies.iter_mut().take(3 * nf) {
-            rigid::advance_pose(b, dt);
+            bodies::advance_pose(b, dt);
         }
         self.k += 1;
         Ok((states, step_residual))

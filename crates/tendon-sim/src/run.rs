@@ -3,18 +3,18 @@
 //! elastic tendons (6)-(7) and the rolling contacts (14).
 //!
 //! Step and stability: the default hand runs its dynamics at the control rate (1 kHz, one
-//! substep) with the linearly implicit step of [`super::system::System::step`]: the penalty
+//! substep) with the linearly implicit step of [`super::dynamics::System::step`]: the penalty
 //! springs (up to 5e5 N/m on an 8 g phalanx, ω ≈ 1e4 rad/s) and the tendons are integrated
 //! implicitly, which is unconditionally stable for them and damps their unresolved oscillation;
 //! what remains explicit (geometric stiffness, gyroscopic terms, rolling) is slow at h = 1 ms.
 //! The motors hold the tendon rest lengths between control steps.
 
 use super::control::Controller;
+use super::dynamics::{State, System};
 use super::hand::Hand;
 use super::log::{Live, LogOptions, LogOutput, Logger};
 pub use super::record::{Frame, SimResult, StepRecord, Summary};
 use super::reference::{Ahead, Reference};
-use super::system::{State, System};
 use super::trajectory::Ellipse;
 use nalgebra::Vector3;
 use std::sync::Arc;

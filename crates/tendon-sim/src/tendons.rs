@@ -10,8 +10,8 @@
 //! Elasticity: the motor sets the rest length q; the tension is `t = k (L(θ) − q)` while positive,
 //! zero when slack — the finite form of (6)-(7) with δx_t = L − L̂ and t̂ = k (L̂ − q).
 
+use super::bodies::BodyState;
 use super::hand::TendonRoute;
-use super::rigid::BodyState;
 use nalgebra::Vector3;
 
 /// Maximum path points of a tendon (palm sheath, sheaths, anchor).

@@ -7,7 +7,7 @@
 //! `N_j = (−m g, 0)` (gravity g), the block form (20).
 //!
 //! The bodies are integrated together by the linearly implicit step of
-//! [`super::system::System::step`]; this module holds the body state, the inertia in {P} and
+//! [`super::dynamics::System::step`]; this module holds the body state, the inertia in {P} and
 //! the pose update.
 
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};

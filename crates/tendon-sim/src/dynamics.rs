@@ -6,10 +6,10 @@
 //! [`tendon_core::model::ConnectionKind`]), then the tensions of the tendons in their order. Wrenches
 //! F^B stack per body (force, moment about the barycentre) in {P}, 6 rows per body.
 
+use super::bodies::{self, BodyState};
 use super::contact::{self, ContactGeom, Damping};
 use super::hand::Hand;
 use super::montana::ContactCoords;
-use super::rigid::{self, BodyState};
 use super::sparse::{Envelope, SparseGbar};
 use super::tendons::{self, MAX_POINTS};
 use nalgebra::Vector3;
@@ -360,7 +360,7 @@ impl System {
         }
         sc.env.add_outers(&sc.gbar.cols, &sc.weight);
         for (b, (s, body)) in st.bodies.iter().zip(&self.hand.bodies).enumerate() {
-            let inertia = rigid::world_inertia(&s.rotation(), &body.inertia);
+            let inertia = bodies::world_inertia(&s.rotation(), &body.inertia);
             sc.env.add_mass(b, body.mass, &inertia);
             let gyro = s.w.cross(&(inertia * s.w));
             add_wrench(
@@ -399,7 +399,7 @@ impl System {
         for (b, s) in st.bodies.iter_mut().enumerate() {
             s.v += Vector3::from_column_slice(&sc.rhs[6 * b..6 * b + 3]);
             s.w += Vector3::from_column_slice(&sc.rhs[6 * b + 3..6 * b + 6]);
-            rigid::advance_pose(s, h);
+            bodies::advance_pose(s, h);
         }
         for ((c, g), co) in self
             .hand
