@@ -156,17 +156,27 @@ def free_port():
         return s.getsockname()[1]
 
 
-def test_live_server_advertises_and_streams():
-    port = free_port()
+def start_live(port, *args):
+    """Starts `tendon simulate --live 127.0.0.1:PORT ARGS...` and waits for the line that gives
+    the address to connect to."""
     proc = subprocess.Popen(
-        [tendon_bin(), "simulate", "--live", f"127.0.0.1:{port}", "--duration", "1"],
+        [tendon_bin(), "simulate", "--live", f"127.0.0.1:{port}", *args],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
     )
+    line = proc.stderr.readline()
+    if f"ws://127.0.0.1:{port}" not in line:
+        proc.kill()
+        proc.wait()
+        raise AssertionError(f"no address line: {line!r}")
+    return proc
+
+
+def test_live_server_advertises_and_streams():
+    port = free_port()
+    proc = start_live(port, "--duration", "1")
     try:
-        line = proc.stderr.readline()
-        assert f"ws://127.0.0.1:{port}" in line, line
 
         async def client():
             async with websockets.connect(
@@ -222,16 +232,8 @@ def test_live_server_advertises_and_streams():
 def test_ctrl_c_stops_the_live_server_and_finishes_the_log(tmp_path):
     port = free_port()
     out = tmp_path / "run.mcap"
-    proc = subprocess.Popen(
-        [tendon_bin(), "simulate", "--live", f"127.0.0.1:{port}", "--duration", "30",
-         "--out", str(out), "--json"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    proc = start_live(port, "--duration", "30", "--out", str(out), "--json")
     try:
-        line = proc.stderr.readline()
-        assert f"ws://127.0.0.1:{port}" in line, line
         proc.send_signal(signal.SIGINT)
         stdout, stderr = proc.communicate(timeout=15)
         assert proc.returncode == 130, stderr

@@ -268,6 +268,28 @@ impl Axes {
         self.top + self.height - (y - self.y.0) / (self.y.1 - self.y.0) * self.height
     }
 
+    /// The plot's title above the axes (15 px), the x label below them and the y label
+    /// vertical at their left, on a page `page_height` px high.
+    pub fn titles(
+        &self,
+        svg: &mut Svg,
+        page_height: f64,
+        title: &str,
+        x_label: &str,
+        y_label: &str,
+    ) {
+        let mid = self.left + self.width / 2.0;
+        svg.text((mid, 22.0), title, Anchor::Middle, Some(15.0), None);
+        svg.text(
+            (mid, page_height - 15.0),
+            x_label,
+            Anchor::Middle,
+            None,
+            None,
+        );
+        svg.vertical_text((18.0, self.top + self.height / 2.0), y_label);
+    }
+
     /// The frame, grid lines and labels at `xt` and `yt` (data values, labelled by `label`).
     pub fn draw(
         &self,
@@ -403,21 +425,7 @@ impl LinePlot {
             y,
         };
         let mut svg = Svg::new(w, h, 12.0);
-        svg.text(
-            (left + pw / 2.0, 22.0),
-            &self.title,
-            Anchor::Middle,
-            Some(15.0),
-            None,
-        );
-        svg.text(
-            (left + pw / 2.0, h - 15.0),
-            &self.x_label,
-            Anchor::Middle,
-            None,
-            None,
-        );
-        svg.vertical_text((18.0, top + ph / 2.0), &self.y_label);
+        axes.titles(&mut svg, h, &self.title, &self.x_label, &self.y_label);
         axes.draw(
             &mut svg,
             &ticks(x.0, x.1),

@@ -243,12 +243,21 @@ pub fn scene_svg(res: &SimResult, n: usize) -> String {
     let scale = ((w - 2.0 * m) / (x1 - x0)).min((h - 2.0 * m - 40.0) / (y1 - y0));
     let at = |(x, y): (f64, f64)| (m + (x - x0) * scale, h - m - (y - y0) * scale);
     let mut svg = Svg::new(w, h, 13.0);
+    // The caption in two lines: one would run past the right edge.
     svg.text(
         (m, 22.0),
         &format!(
-            "/scene at t = {:.2} s: tendons by tension (blue 0 N → red {} N), contact forces (green, {} mm/N), reference path (cyan)",
-            frame.t,
-            res.hand.spec.tendons.t_max,
+            "/scene at t = {:.2} s: tendons by tension (blue 0 N → red {} N),",
+            frame.t, res.hand.spec.tendons.t_max,
+        ),
+        Anchor::Start,
+        None,
+        None,
+    );
+    svg.text(
+        (m, 40.0),
+        &format!(
+            "contact forces (green, {} mm/N), reference path (cyan)",
             1e3 * super::log::ARROW_M_PER_N
         ),
         Anchor::Start,

@@ -79,21 +79,7 @@ impl HeatMap {
             vmax = vmin + 1.0;
         }
         let mut svg = Svg::new(w, h, 12.0);
-        svg.text(
-            (left + pw / 2.0, 22.0),
-            &self.title,
-            Anchor::Middle,
-            Some(15.0),
-            None,
-        );
-        svg.text(
-            (left + pw / 2.0, h - 15.0),
-            &self.x_label,
-            Anchor::Middle,
-            None,
-            None,
-        );
-        svg.vertical_text((18.0, top + ph / 2.0), &self.y_label);
+        axes.titles(&mut svg, h, &self.title, &self.x_label, &self.y_label);
         let (nx, ny) = (self.x.len(), self.y.len());
         let (cw, chh) = (pw / nx as f64, ph / ny as f64);
         for (iy, row) in self.values.iter().enumerate() {
