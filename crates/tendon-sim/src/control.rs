@@ -263,3 +263,72 @@ pub fn computed_torque(
     }
     fb
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hand::Hand;
+    use nalgebra::DMatrix;
+    use tendon_core::linalg::null_space;
+    use tendon_core::model::ForceDistribution;
+
+    /// The controller's (21) and (23) by the envelope Cholesky of Ḡ K̄ Ḡᵀ equal the model's
+    /// general path ([`ForceDistribution::from_parts`]: pseudo-inverse and null spaces by SVD)
+    /// on the default hand's Ḡ at its initial state: the same f̄_p for a wrench, and an E that
+    /// spans the same active internal forces (every body free, J^B = I; every tendon a motor).
+    #[test]
+    fn the_sparse_distribution_is_the_models() {
+        let sys = System::new(Hand::default_hand());
+        let st = sys.initial_state();
+        let mut sc = sys.scratch();
+        sys.prepare(&st, &mut sc);
+        let mut ctl = Controller::new(&sys, &st).unwrap();
+        let (n6, m) = (6 * sys.bodies(), sys.s + sys.r);
+        // Any wrench: W = Ḡ K̄ Ḡᵀ is invertible, so every one is balanced.
+        let fb = DVector::from_fn(n6, |i, _| ((i * 37) % 11) as f64 - 5.0);
+        let gbar = sc.geometry().1;
+        ctl.distribute(&sys, gbar, &fb).unwrap();
+
+        let g = DMatrix::from_fn(n6, m, |i, j| gbar.get(i, j));
+        let kbar = DVector::from_column_slice(&ctl.kbar);
+        let mut inner = DMatrix::zeros(m, n6 + sys.r);
+        inner.view_mut((0, 0), (m, n6)).copy_from(&g.transpose());
+        for j in 0..sys.r {
+            inner[(sys.s + j, n6 + j)] = -1.0;
+        }
+        let stiffness_map = DMatrix::from_diagonal(&kbar) * inner;
+        let model = ForceDistribution::from_parts(g, kbar, stiffness_map);
+
+        let fp = model.particular(fb.as_slice()).unwrap();
+        let scale = fp.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        for (row, (a, b)) in ctl.fp.iter().zip(&fp).enumerate() {
+            assert!((a - b).abs() <= 1e-9 * scale, "f̄_p[{row}]: {a} against {b}");
+        }
+
+        // (23): the active internal forces are the column space of M B, B = N(Ḡ M). Its rank by
+        // the one rank rule, relative to ‖M B‖, is what the controller selects.
+        let nsel = ctl.selection.len();
+        let b = null_space(&(&model.gbar * &model.stiffness_map));
+        let mb = (&model.stiffness_map * b).svd(true, false);
+        let (u, sv) = (mb.u.unwrap(), &mb.singular_values);
+        let tol = rank_tolerance(u.nrows(), sv.len(), sv.max());
+        let kept: Vec<usize> = (0..sv.len()).filter(|&i| sv[i] > tol).collect();
+        assert_eq!(kept.len(), nsel, "e of (23): {sv}");
+        let span = u.select_columns(&kept);
+        let e = DMatrix::from_row_slice(m, nsel, &ctl.opt.basis_rows_mut()[..m * nsel]);
+        // E lies in that space and has full rank there.
+        let inside = &span * (span.transpose() * &e);
+        assert!((&e - &inside).amax() <= 1e-9 * e.amax());
+        let coords = span.transpose() * &e;
+        let esv = coords.svd(false, false).singular_values;
+        assert!(esv.min() > 1e-9 * esv.max(), "E has rank {nsel}: {esv}");
+        // The model's own basis (rank relative to ‖M‖, which the contact stiffness dominates)
+        // keeps fewer of the weakest directions, never others: it lies in the span of E.
+        assert!(model.basis.ncols() <= nsel);
+        let q = e.svd(true, false).u.unwrap();
+        let back = &q * (q.transpose() * &model.basis);
+        // (E's weakest direction is 3e-5 of its strongest, hence the looser bound.)
+        let off = (&model.basis - &back).amax();
+        assert!(off <= 1e-7, "{off}");
+    }
+}

@@ -53,6 +53,40 @@ pub struct ForceDistribution {
 }
 
 impl ForceDistribution {
+    /// Ḡ_K̄^R (21), E (23) and N(Ḡ) of a system given by Ḡ (6n × (s + r)), the diagonal of K̄
+    /// (s + r) and the stiffness map M = K̄ [Ḡᵀ J^B, −Γ̄ᵀ] (19) ((s + r) × (6n + q)): the general
+    /// path (pseudo-inverse, null spaces by SVD) that the hand simulation's sparse solve is
+    /// checked against.
+    pub fn from_parts(
+        gbar: DMatrix<f64>,
+        kbar: DVector<f64>,
+        stiffness_map: DMatrix<f64>,
+    ) -> ForceDistribution {
+        let kdiag = DMatrix::from_diagonal(&kbar);
+        // (21) with a pseudo-inverse when Ḡ K̄ Ḡᵀ is singular.
+        let gkg = &gbar * &kdiag * gbar.transpose();
+        let right_inverse = &kdiag * gbar.transpose() * pseudo_inverse(&gkg);
+        // (22)-(23).
+        let b = null_space(&(&gbar * &stiffness_map));
+        // B has orthonormal columns, so ‖M B‖ ≤ ‖M‖: rank of M B relative to ‖M‖.
+        let scale = stiffness_map
+            .clone()
+            .svd(false, false)
+            .singular_values
+            .max();
+        let basis = column_basis(&(&stiffness_map * b), Some(scale));
+        let internal = null_space(&gbar);
+        ForceDistribution {
+            rank: rank(&gbar),
+            gbar,
+            kbar,
+            stiffness_map,
+            right_inverse,
+            basis,
+            internal,
+        }
+    }
+
     /// f̄_p = Ḡ_K̄^R F^B (21) written into `out` without allocation. `wrench` is F^B (6n: per body
     /// (f, m) in its barycentric frame), the wrench contacts and tendons must exert, e.g. the
     /// left side of (17) or minus the external load in statics.
@@ -272,30 +306,8 @@ impl Model {
         inner
             .view_mut((s, n6), (r, q))
             .copy_from(&(-gamma.transpose()));
-        let kdiag = DMatrix::from_diagonal(&kbar);
-        let stiffness_map = &kdiag * inner;
-        // (21) with a pseudo-inverse when Ḡ K̄ Ḡᵀ is singular.
-        let gkg = &gbar * &kdiag * gbar.transpose();
-        let right_inverse = &kdiag * gbar.transpose() * pseudo_inverse(&gkg);
-        // (22)-(23).
-        let b = null_space(&(&gbar * &stiffness_map));
-        // B has orthonormal columns, so ‖M B‖ ≤ ‖M‖: rank of M B relative to ‖M‖.
-        let scale = stiffness_map
-            .clone()
-            .svd(false, false)
-            .singular_values
-            .max();
-        let basis = column_basis(&(&stiffness_map * b), Some(scale));
-        let internal = null_space(&gbar);
-        Ok(ForceDistribution {
-            rank: rank(&gbar),
-            gbar,
-            kbar,
-            stiffness_map,
-            right_inverse,
-            basis,
-            internal,
-        })
+        let stiffness_map = DMatrix::from_diagonal(&kbar) * inner;
+        Ok(ForceDistribution::from_parts(gbar, kbar, stiffness_map))
     }
 
     /// The optimizer layout of this model ([`problem_layout`] of its connections and tendons)
