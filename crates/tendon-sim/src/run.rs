@@ -1,6 +1,7 @@
 //! The simulation loop: the reference (33) on a thread of its own ([`Ahead`], running ahead
-//! of the loop), per control period the controller (34)-(36) followed by `control.substeps` dynamics steps (17) with the penalty contacts (8)-(10), the
-//! elastic tendons (6)-(7) and the rolling contacts (14).
+//! of the loop), per control period the controller (34)-(36) followed by `control.substeps`
+//! dynamics steps (17) with the penalty contacts (8)-(10), the elastic tendons (6)-(7) and the
+//! rolling contacts (14).
 //!
 //! Step and stability: the default hand runs its dynamics at the control rate (1 kHz, one
 //! substep) with the linearly implicit step of [`super::dynamics::System::step`]: the penalty
@@ -304,7 +305,7 @@ pub fn simulate_logged_until(
             )));
         }
         let t = (k + 1) as f64 * dt;
-        let rpos = reference.states(k + 1)?[obj].position();
+        let rpos = reference_path[k + 1];
         let frame = Frame {
             t,
             poses: st.bodies.iter().map(|b| b.pose).collect(),

@@ -35,6 +35,18 @@ fn synthesized(dir: &Path, extra: &[&str]) {
     assert_eq!(out.status.code(), Some(0), "{out:?}");
 }
 
+/// The arguments of `tendon mjcf INPUT --design DESIGN --out OUT`.
+fn export_args<'a>(input: &'a Path, design: &'a str, out: &'a Path) -> [&'a str; 6] {
+    [
+        "mjcf",
+        input.to_str().unwrap(),
+        "--design",
+        design,
+        "--out",
+        out.to_str().unwrap(),
+    ]
+}
+
 fn report_matrix(dir: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join("report/report.json")).unwrap();
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -108,33 +120,13 @@ fn mjcf_command_exports_spatial_and_fixed_and_check_refuses_spatial() {
     let id = report_matrix(&dir)["id"].as_str().unwrap().to_string();
     let report = dir.join("report/report.json");
     let spatial = dir.join("spatial.xml");
-    succeeded(
-        &[
-            "mjcf",
-            report.to_str().unwrap(),
-            "--design",
-            &id,
-            "--out",
-            spatial.to_str().unwrap(),
-        ],
-        None,
-    );
+    succeeded(&export_args(&report, &id, &spatial), None);
     let text = std::fs::read_to_string(&spatial).unwrap();
     assert!(text.contains("<spatial name=\"t1\">") && text.contains("sidesite="));
     assert!(text.contains("gear=\"-1\"") && text.contains("ctrlrange=\"0 300\""));
     // Deterministic: the same export gives the same bytes.
     let again = dir.join("again.xml");
-    succeeded(
-        &[
-            "mjcf",
-            report.to_str().unwrap(),
-            "--design",
-            &id,
-            "--out",
-            again.to_str().unwrap(),
-        ],
-        None,
-    );
+    succeeded(&export_args(&report, &id, &again), None);
     assert_eq!(std::fs::read(&again).unwrap(), text.as_bytes());
 
     let line = refusal(&["check", spatial.to_str().unwrap()], None);
@@ -197,17 +189,7 @@ fn bad_export_requests_exit_2_and_write_nothing() {
     synthesized(&dir, &[]);
     let report = dir.join("report/report.json");
     let target = dir.join("x.xml");
-    let line = refusal(
-        &[
-            "mjcf",
-            report.to_str().unwrap(),
-            "--design",
-            "2x9-1",
-            "--out",
-            target.to_str().unwrap(),
-        ],
-        None,
-    );
+    let line = refusal(&export_args(&report, "2x9-1", &target), None);
     assert!(
         line.contains(report.to_str().unwrap())
             && line.contains("design \"2x9-1\" is not in the report"),
@@ -217,33 +199,13 @@ fn bad_export_requests_exit_2_and_write_nothing() {
 
     let id = report_matrix(&dir)["id"].as_str().unwrap().to_string();
     let unwritable = dir.join("missing-dir/x.xml");
-    let line = refusal(
-        &[
-            "mjcf",
-            report.to_str().unwrap(),
-            "--design",
-            &id,
-            "--out",
-            unwritable.to_str().unwrap(),
-        ],
-        None,
-    );
+    let line = refusal(&export_args(&report, &id, &unwritable), None);
     assert!(line.contains(unwritable.to_str().unwrap()), "{line}");
     assert!(!dir.join("missing-dir").exists());
 
     assert!(
-        refusal(
-            &[
-                "mjcf",
-                dir.join("design.toml").to_str().unwrap(),
-                "--design",
-                &id,
-                "--out",
-                target.to_str().unwrap(),
-            ],
-            None,
-        )
-        .contains("not a synthesis report")
+        refusal(&export_args(&dir.join("design.toml"), &id, &target), None,)
+            .contains("not a synthesis report")
     );
     assert!(!target.exists());
 

@@ -134,7 +134,7 @@ impl Json<'_> {
 }
 
 /// `/object/reference` (`tendon.ObjectPose`) of the record `r`, orientation `q0`.
-pub(super) fn json_reference(buf: &mut Vec<u8>, r: &StepRecord, q0: &UnitQuaternion<f64>) {
+pub(super) fn reference(buf: &mut Vec<u8>, r: &StepRecord, q0: &UnitQuaternion<f64>) {
     let mut j = Json(buf);
     j.open_stamped(r.t);
     j.v3(r#","position":"#, &r.reference);
@@ -143,7 +143,7 @@ pub(super) fn json_reference(buf: &mut Vec<u8>, r: &StepRecord, q0: &UnitQuatern
 }
 
 /// `/object/actual` (`tendon.ObjectState`) of the record `r`.
-pub(super) fn json_actual(buf: &mut Vec<u8>, r: &StepRecord) {
+pub(super) fn actual(buf: &mut Vec<u8>, r: &StepRecord) {
     let mut j = Json(buf);
     j.open_stamped(r.t);
     j.v3(r#","position":"#, &r.position);
@@ -154,7 +154,7 @@ pub(super) fn json_actual(buf: &mut Vec<u8>, r: &StepRecord) {
 }
 
 /// `/tendons` (`tendon.Tensions`) of the record `r`.
-pub(super) fn json_tendons(buf: &mut Vec<u8>, r: &StepRecord) {
+pub(super) fn tendons(buf: &mut Vec<u8>, r: &StepRecord) {
     let mut j = Json(buf);
     j.open_stamped(r.t);
     j.raw(r#","tensions":"#);
@@ -166,7 +166,7 @@ pub(super) fn json_tendons(buf: &mut Vec<u8>, r: &StepRecord) {
 
 /// `/contacts` (`tendon.Contacts`) of the record `r` (`offsets`: first force component of
 /// every connection).
-pub(super) fn json_contacts(buf: &mut Vec<u8>, hand: &Hand, offsets: &[usize], r: &StepRecord) {
+pub(super) fn contacts(buf: &mut Vec<u8>, hand: &Hand, offsets: &[usize], r: &StepRecord) {
     let mut j = Json(buf);
     j.open_stamped(r.t);
     j.raw(r#","contacts":["#);
@@ -194,7 +194,7 @@ pub(super) fn json_contacts(buf: &mut Vec<u8>, hand: &Hand, offsets: &[usize], r
 }
 
 /// `/optimizer` (`tendon.Optimizer`) of the record `r`.
-pub(super) fn json_optimizer(buf: &mut Vec<u8>, r: &StepRecord) {
+pub(super) fn optimizer(buf: &mut Vec<u8>, r: &StepRecord) {
     let mut j = Json(buf);
     j.open_stamped(r.t);
     j.raw(r#","status":"#);
@@ -327,7 +327,7 @@ mod tests {
         for r in &res.records {
             let t = r.t;
             let mut b = Vec::new();
-            json_reference(&mut b, r, &q0);
+            reference(&mut b, r, &q0);
             assert_eq!(
                 b,
                 serde(&JPose {
@@ -337,7 +337,7 @@ mod tests {
                 })
             );
             b.clear();
-            json_actual(&mut b, r);
+            actual(&mut b, r);
             assert_eq!(
                 b,
                 serde(&JState {
@@ -349,7 +349,7 @@ mod tests {
                 })
             );
             b.clear();
-            json_tendons(&mut b, r);
+            tendons(&mut b, r);
             assert_eq!(
                 b,
                 serde(&JTensions {
@@ -359,7 +359,7 @@ mod tests {
                 })
             );
             b.clear();
-            json_contacts(&mut b, hand, &res.offsets, r);
+            contacts(&mut b, hand, &res.offsets, r);
             let contacts = JContacts {
                 timestamp: jtime(t),
                 contacts: hand
@@ -382,7 +382,7 @@ mod tests {
             };
             assert_eq!(b, serde(&contacts));
             b.clear();
-            json_optimizer(&mut b, r);
+            optimizer(&mut b, r);
             assert_eq!(
                 b,
                 serde(&JOptimizer {

@@ -149,10 +149,30 @@ pub struct Logger {
     names: Vec<String>,
     scene: SceneEncoder,
     viz: usize,
-    mcap: Option<McapSink>,
-    live: Option<Live>,
+    /// The object's initial orientation: the orientation of its reference pose.
+    q0: UnitQuaternion<f64>,
+    sinks: Sinks,
     buf: Vec<u8>,
     busy: Duration,
+}
+
+/// Where the encoded messages go.
+struct Sinks {
+    mcap: Option<McapSink>,
+    live: Option<Live>,
+}
+
+impl Sinks {
+    /// Writes the message `data` of simulated time `t` on channel `ch` to every sink.
+    fn put(&mut self, ch: usize, t: f64, data: &[u8]) -> Result<()> {
+        if let Some(m) = &mut self.mcap {
+            m.put(ch, t, data)?;
+        }
+        if let Some(l) = &mut self.live {
+            l.put(ch, t, data)?;
+        }
+        Ok(())
+    }
 }
 
 /// What a finished [`Logger`] hands back.
@@ -190,27 +210,17 @@ impl Logger {
             names: hand.bodies.iter().map(|b| frame_id(&b.name)).collect(),
             scene,
             viz,
-            mcap,
-            live,
+            q0: hand.initial[hand.object].rotation,
+            sinks: Sinks { mcap, live },
             buf: Vec::with_capacity(1 << 14),
             busy: t0.elapsed(),
         })
     }
 
-    fn emit(&mut self, ch: usize, t: f64) -> Result<()> {
-        if let Some(m) = &mut self.mcap {
-            m.put(ch, t, &self.buf)?;
-        }
-        if let Some(l) = &mut self.live {
-            l.put(ch, t, &self.buf)?;
-        }
-        Ok(())
-    }
-
     fn proto(&mut self, ch: usize, t: f64, msg: &impl Encode) -> Result<()> {
         self.buf.clear();
         msg.encode(&mut self.buf).map_err(proto_err)?;
-        self.emit(ch, t)
+        self.sinks.put(ch, t, &self.buf)
     }
 
     /// Logs control step `n`: `frame` holds the body poses at its time, `rec` the record of the
@@ -236,9 +246,8 @@ impl Logger {
             self.proto(TF, t, &tf)?;
             self.buf.clear();
             self.scene.encode(&self.hand, frame, rec, &mut self.buf)?;
-            self.emit(SCENE, t)?;
+            self.sinks.put(SCENE, t, &self.buf)?;
             let obj = self.hand.object;
-            let q0 = self.hand.initial[obj].rotation;
             let (rpos, apos, aq) = match rec {
                 Some(r) => (r.reference, r.position, r.orientation),
                 None => {
@@ -251,26 +260,28 @@ impl Logger {
                 frame_id: "palm".into(),
                 pose: Some(fpose(p, q)),
             };
-            self.proto(REF_POSE, t, &pose(&rpos, &q0))?;
+            self.proto(REF_POSE, t, &pose(&rpos, &self.q0))?;
             self.proto(ACT_POSE, t, &pose(&apos, &aq))?;
         }
         if let Some(r) = rec {
-            let q0 = self.hand.initial[self.hand.object].rotation;
-            self.buf.clear();
-            json::json_reference(&mut self.buf, r, &q0);
-            self.emit(OREF, t)?;
-            self.buf.clear();
-            json::json_actual(&mut self.buf, r);
-            self.emit(OACT, t)?;
-            self.buf.clear();
-            json::json_tendons(&mut self.buf, r);
-            self.emit(TENDONS, t)?;
-            self.buf.clear();
-            json::json_contacts(&mut self.buf, &self.hand, &self.offsets, r);
-            self.emit(CONTACTS, t)?;
-            self.buf.clear();
-            json::json_optimizer(&mut self.buf, r);
-            self.emit(OPTIMIZER, t)?;
+            let Logger {
+                hand,
+                offsets,
+                q0,
+                sinks,
+                buf,
+                ..
+            } = self;
+            let mut put = |ch: usize, write: &dyn Fn(&mut Vec<u8>)| {
+                buf.clear();
+                write(buf);
+                sinks.put(ch, t, buf)
+            };
+            put(OREF, &|b| json::reference(b, r, q0))?;
+            put(OACT, &|b| json::actual(b, r))?;
+            put(TENDONS, &|b| json::tendons(b, r))?;
+            put(CONTACTS, &|b| json::contacts(b, hand, offsets, r))?;
+            put(OPTIMIZER, &|b| json::optimizer(b, r))?;
         }
         self.busy += t0.elapsed();
         Ok(())
@@ -279,7 +290,7 @@ impl Logger {
     /// Publishes every further message to the live server at once, without waiting for its
     /// wall-clock time (the run was interrupted).
     pub fn stop_pacing(&mut self) {
-        if let Some(l) = &mut self.live {
+        if let Some(l) = &mut self.sinks.live {
             l.speed = f64::INFINITY;
         }
     }
@@ -287,7 +298,7 @@ impl Logger {
     /// Finishes the file (when one was asked for).
     pub fn finish(self) -> Result<LogOutput> {
         let t0 = Instant::now();
-        let mcap = match self.mcap {
+        let mcap = match self.sinks.mcap {
             Some(m) => Some(m.finish()?),
             None => None,
         };
