@@ -322,13 +322,15 @@ mod tests {
         let coords = span.transpose() * &e;
         let esv = coords.svd(false, false).singular_values;
         assert!(esv.min() > 1e-9 * esv.max(), "E has rank {nsel}: {esv}");
-        // The model's own basis (rank relative to ‖M‖, which the contact stiffness dominates)
-        // keeps fewer of the weakest directions, never others: it lies in the span of E.
-        assert!(model.basis.ncols() <= nsel);
+        // The model's own basis (rank relative to ‖M B‖, too) has the same dimension and spans
+        // the same space as E.
+        assert_eq!(model.basis.ncols(), nsel, "the model's e");
         let q = e.svd(true, false).u.unwrap();
         let back = &q * (q.transpose() * &model.basis);
-        // (E's weakest direction is 3e-5 of its strongest, hence the looser bound.)
+        // (The weakest direction of M B has σ ≈ 7e-9 ‖M‖, so round-off of order ε ‖M‖ / σ
+        // tilts the SVD's vector for it by about 1e-7 (6e-7 seen): hence the looser bound; a
+        // direction outside E's span would be off by order 1.)
         let off = (&model.basis - &back).amax();
-        assert!(off <= 1e-7, "{off}");
+        assert!(off <= 1e-5, "{off}");
     }
 }

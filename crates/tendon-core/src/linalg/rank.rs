@@ -20,7 +20,8 @@ use nalgebra::DMatrix;
 pub const RELATIVE: f64 = 1e-10;
 
 /// The rank tolerance `max(rows, cols) · RELATIVE · sigma_max` for a matrix with these
-/// dimensions and largest singular value (or another scale, see [`column_basis`]).
+/// dimensions and largest singular value (or the scale below which a matrix counts as zero, see
+/// [`column_basis`]).
 pub fn rank_tolerance(rows: usize, cols: usize, sigma_max: f64) -> f64 {
     rows.max(cols) as f64 * RELATIVE * sigma_max
 }
@@ -56,16 +57,21 @@ pub fn null_space(a: &DMatrix<f64>) -> DMatrix<f64> {
 }
 
 /// An orthonormal basis (columns) of the range R(A): `colbasis` of (23). Singular values are
-/// compared with [`rank_tolerance`] of `scale` (e.g. ‖M‖ for A = M B with orthonormal B, so that
-/// a product that is zero up to round-off has rank 0), or of σ_max(A) when `scale` is `None`.
-pub fn column_basis(a: &DMatrix<f64>, scale: Option<f64>) -> DMatrix<f64> {
+/// compared with [`rank_tolerance`] of σ_max(A), so the rank does not depend on how A is
+/// scaled. With `zero_scale` (e.g. ‖M‖ for A = M B with orthonormal B), A first counts as zero
+/// (rank 0) when σ_max(A) is at or below [`rank_tolerance`] of `zero_scale`: a product that
+/// is zero up to round-off has no range.
+pub fn column_basis(a: &DMatrix<f64>, zero_scale: Option<f64>) -> DMatrix<f64> {
     let (m, n) = a.shape();
     if m == 0 || n == 0 {
         return DMatrix::zeros(m, 0);
     }
     let svd = a.clone().svd(true, false);
     let u = svd.u.expect("u requested");
-    let smax = scale.unwrap_or_else(|| svd.singular_values.max());
+    let smax = svd.singular_values.max();
+    if zero_scale.is_some_and(|z| smax <= rank_tolerance(m, n, z)) {
+        return DMatrix::zeros(m, 0);
+    }
     let tol = rank_tolerance(m, n, smax);
     let cols: Vec<_> = (0..svd.singular_values.len())
         .filter(|&k| svd.singular_values[k] > tol)
@@ -118,5 +124,23 @@ mod tests {
         }
         assert_eq!(rank(&DMatrix::zeros(2, 2)), 0);
         assert_eq!(pseudo_inverse(&DMatrix::zeros(2, 3)), DMatrix::zeros(3, 2));
+    }
+
+    /// `column_basis` ranks relative to the matrix itself, so scaling one block of columns
+    /// (a stiffness in other units) keeps its dimension; `zero_scale` only decides whether the
+    /// matrix is zero as a whole.
+    #[test]
+    fn column_basis_is_scale_free_and_zero_only_against_its_scale() {
+        let a = DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.0, 1e-6, 0.0, 0.0]);
+        for zero_scale in [None, Some(1.0), Some(1e6), Some(1e9)] {
+            for s in [1e-9, 1.0, 1e9] {
+                let basis = column_basis(&(&a * s), zero_scale.map(|z| z * s));
+                assert_eq!(basis.ncols(), 2, "scale {s}, zero scale {zero_scale:?}");
+            }
+        }
+        // Zero up to round-off against its scale: no range; the same matrix on its own: full.
+        let tiny = &a * 1e-12;
+        assert_eq!(column_basis(&tiny, Some(1.0)).ncols(), 0);
+        assert_eq!(column_basis(&tiny, None).ncols(), 2);
     }
 }

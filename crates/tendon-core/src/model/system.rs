@@ -68,7 +68,8 @@ impl ForceDistribution {
         let right_inverse = &kdiag * gbar.transpose() * pseudo_inverse(&gkg);
         // (22)-(23).
         let b = null_space(&(&gbar * &stiffness_map));
-        // B has orthonormal columns, so ‖M B‖ ≤ ‖M‖: rank of M B relative to ‖M‖.
+        // B has orthonormal columns, so ‖M B‖ ≤ ‖M‖: M B counts as zero relative to ‖M‖, and
+        // its rank is relative to ‖M B‖ (not to ‖M‖, which the contact stiffness dominates).
         let scale = stiffness_map
             .clone()
             .svd(false, false)
