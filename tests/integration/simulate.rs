@@ -221,25 +221,45 @@ fn the_log_written_while_running_equals_the_replay() {
             compression,
             hand_toml: None,
         };
-        let (res, bytes) = sim::simulate_logged(
-            &Hand::default_hand(),
-            &opts,
-            &mut |_, _| {},
-            Some(sim::Logging {
-                options: log.clone(),
-                mcap: true,
-                live: None,
-            }),
-        )
-        .unwrap();
-        let streamed = bytes.expect("asked for");
+        let dir = std::env::temp_dir().join(format!("tendon-stream-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(format!("{compression:?}.mcap"));
+        let mut streams = Vec::new();
+        let mut res = None;
+        for target in [sim::McapTarget::Bytes, sim::McapTarget::File(path.clone())] {
+            let (r, out) = sim::simulate_logged(
+                &Hand::default_hand(),
+                &opts,
+                &mut |_, _| {},
+                Some(sim::Logging {
+                    options: log.clone(),
+                    mcap: Some(target),
+                    live: None,
+                }),
+            )
+            .unwrap();
+            streams.push(match out.expect("asked for") {
+                sim::McapOutput::Bytes(b) => b,
+                sim::McapOutput::File(f) => {
+                    assert!(!path.exists(), "named only at the commit");
+                    f.commit().unwrap();
+                    std::fs::read(&path).unwrap()
+                }
+            });
+            res = Some(r);
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+        let res = res.unwrap();
         assert_eq!(res.records.len(), 50);
         assert_eq!(res.frames.len(), 51);
+        // In memory, streamed to a file and encoded after the run: the same bytes.
+        let streamed = &streams[0];
+        assert!(streams[1] == *streamed, "{compression:?}: file");
         assert!(
-            streamed == sim::mcap_bytes(&res, &log).unwrap(),
+            *streamed == sim::mcap_bytes(&res, &log).unwrap(),
             "{compression:?}"
         );
-        let (_, p) = topics(&streamed);
+        let (_, p) = topics(streamed);
         assert_eq!(p["/scene"].len(), 50 / 3 + 1);
         // The same run without a log: the same records.
         let plain = sim::simulate(&Hand::default_hand(), &opts).unwrap();

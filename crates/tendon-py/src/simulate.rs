@@ -3,7 +3,10 @@
 use crate::convert::{py_err, to_array1, to_array2, to_py};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use tendon_sim::{self as sim, Compression, Hand, HandSpec, LogOptions, Logging, SimOptions};
+use tendon_sim::{
+    self as sim, Compression, Hand, HandSpec, LogOptions, Logging, McapOutput, McapTarget,
+    SimOptions,
+};
 
 /// Simulates the three-finger hand of Gabiccini, Branchetti & Bicchi (ICRA 2011), section VI.
 ///
@@ -66,16 +69,16 @@ fn simulate_hand<'py>(
         (None, None) => (HandSpec::default_hand(), sim::DEFAULT_HAND.to_string()),
     };
     let model = Hand::build(&spec).map_err(py_err)?;
-    let logging = out.as_ref().map(|_| Logging {
+    let logging = out.as_ref().map(|p| Logging {
         options: LogOptions {
             viz_every: viz_every.max(1),
             compression,
             hand_toml: Some(text),
         },
-        mcap: true,
+        mcap: Some(McapTarget::File(p.clone())),
         live: None,
     });
-    let (res, bytes) = py
+    let (res, mcap) = py
         .detach(|| {
             sim::simulate_logged(
                 &model,
@@ -88,8 +91,8 @@ fn simulate_hand<'py>(
             )
         })
         .map_err(py_err)?;
-    if let (Some(p), Some(bytes)) = (out, bytes) {
-        tendon_core::io::write_atomic(&p, &bytes).map_err(py_err)?;
+    if let Some(McapOutput::File(f)) = mcap {
+        f.commit().map_err(py_err)?;
     }
     let r = &res.records;
     let rows = |f: &dyn Fn(&sim::run::StepRecord) -> Vec<f64>| -> Vec<Vec<f64>> {

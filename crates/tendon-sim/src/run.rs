@@ -13,7 +13,7 @@
 use super::control::Controller;
 use super::dynamics::{State, System};
 use super::hand::Hand;
-use super::log::{Live, LogOptions, LogOutput, Logger};
+use super::log::{Live, LogOptions, LogOutput, Logger, McapOutput, McapTarget};
 pub use super::record::{Frame, SimResult, StepRecord, Summary};
 use super::reference::{Ahead, Reference};
 use super::trajectory::Ellipse;
@@ -65,8 +65,8 @@ pub fn simulate_with_progress(
 pub struct Logging {
     /// What to log and how.
     pub options: LogOptions,
-    /// Write an MCAP file (returned as bytes).
-    pub mcap: bool,
+    /// Write an MCAP file there (bytes, or a file streamed while the run goes on).
+    pub mcap: Option<McapTarget>,
     /// Publish to a live Foxglove server, paced at its speed.
     pub live: Option<Live>,
 }
@@ -97,7 +97,7 @@ fn spawn_logger(
                 &offsets,
                 &path,
                 &logging.options,
-                logging.mcap,
+                logging.mcap.as_ref(),
                 logging.live,
             )?;
             let mut records = Vec::with_capacity(steps);
@@ -124,14 +124,15 @@ fn join_logger(handle: LogThread) -> Result<(LogOutput, Vec<StepRecord>, Vec<Fra
 }
 
 /// [`simulate_with_progress`], logging while it runs: the frames and records go through a
-/// bounded queue to a second thread that encodes them ([`Logger`]) into an MCAP file (returned)
-/// and/or a live server, so the loop does not wait for the encoding.
+/// bounded queue to a second thread that encodes them ([`Logger`]) into an MCAP file (bytes, or
+/// a file streamed as it goes and handed back for the caller to commit: [`McapTarget`]) and/or
+/// a live server, so the loop does not wait for the encoding or the disk.
 pub fn simulate_logged(
     hand: &Hand,
     opts: &SimOptions,
     progress: &mut dyn FnMut(usize, usize),
     logging: Option<Logging>,
-) -> Result<(SimResult, Option<Vec<u8>>)> {
+) -> Result<(SimResult, Option<McapOutput>)> {
     let never = Arc::new(AtomicBool::new(false));
     simulate_logged_until(hand, opts, progress, logging, &never)
 }
@@ -146,7 +147,7 @@ pub fn simulate_logged_until(
     progress: &mut dyn FnMut(usize, usize),
     logging: Option<Logging>,
     stop: &Arc<AtomicBool>,
-) -> Result<(SimResult, Option<Vec<u8>>)> {
+) -> Result<(SimResult, Option<McapOutput>)> {
     if !(opts.duration.is_finite() && opts.duration > 0.0 && opts.duration <= 600.0) {
         return Err(TendonError::InvalidArgument(format!(
             "duration must be in (0, 600] s, got {}",

@@ -31,7 +31,10 @@ use crate::output::{print_json, write_file};
 use crate::progress;
 use std::path::PathBuf;
 use std::time::Instant;
-use tendon_sim::{self as sim, Compression, Hand, HandSpec, LogOptions, Logging, SimOptions};
+use tendon_sim::{
+    self as sim, Compression, Hand, HandSpec, LogOptions, Logging, McapOutput, McapTarget,
+    SimOptions,
+};
 
 /// Address of `--live` without a value: loopback only.
 pub const DEFAULT_LIVE: &str = "127.0.0.1:8765";
@@ -176,7 +179,8 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
             compression,
             hand_toml: Some(text),
         },
-        mcap: args.out.is_some(),
+        // Streamed into a temporary file by the logging thread; named below when all is well.
+        mcap: args.out.clone().map(McapTarget::File),
         live,
     });
     let result = sim::simulate_logged_until(
@@ -197,9 +201,9 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
         s.stop().wait_blocking();
         addr
     });
-    let (res, bytes) = result?;
-    if let (Some(out), Some(bytes)) = (&args.out, &bytes) {
-        write_file(out, bytes)?;
+    let (res, mcap) = result?;
+    if let Some(McapOutput::File(f)) = mcap {
+        f.commit()?;
     }
     let mut written = Vec::new();
     if let Some(dir) = &args.plots {

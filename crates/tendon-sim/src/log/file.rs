@@ -6,8 +6,66 @@ use crate::hand::Hand;
 use mcap::records::MessageHeader;
 use std::borrow::Cow;
 use std::collections::BTreeMap;
-use std::io::Cursor;
+use std::io::{Cursor, Seek, SeekFrom, Write};
+use std::path::PathBuf;
 use tendon_core::error::{Result, TendonError};
+use tendon_core::io::AtomicFile;
+
+/// Where the MCAP file of a run goes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum McapTarget {
+    /// Into memory, handed back as bytes.
+    Bytes,
+    /// Streamed by the logging thread into a temporary file beside this path while the run goes
+    /// on, handed back uncommitted ([`McapOutput::File`]): the caller commits it when the rest
+    /// of its work has succeeded.
+    File(PathBuf),
+}
+
+/// The MCAP file of a finished log.
+#[derive(Debug)]
+pub enum McapOutput {
+    /// The whole file.
+    Bytes(Vec<u8>),
+    /// The whole file on disk under a temporary name, synced but for the last bytes:
+    /// [`AtomicFile::commit`] gives it its name; dropping it removes it.
+    File(AtomicFile),
+}
+
+/// Data already on disk is synced every this many bytes of a streamed file (so that the last
+/// sync, after the run, has little left to write).
+const SYNC_EVERY: u64 = 4 << 20;
+
+/// The writer under the MCAP writer.
+enum Out {
+    Bytes(Cursor<Vec<u8>>),
+    File(AtomicFile),
+}
+
+impl Write for Out {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match self {
+            Out::Bytes(c) => c.write(buf),
+            Out::File(f) => f.write(buf),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        match self {
+            Out::Bytes(c) => c.flush(),
+            Out::File(f) => f.flush(),
+        }
+    }
+}
+
+impl Seek for Out {
+    fn seek(&mut self, pos: SeekFrom) -> std::io::Result<u64> {
+        match self {
+            Out::Bytes(c) => c.seek(pos),
+            Out::File(f) => f.seek(pos),
+        }
+    }
+}
 
 /// The metadata record `hand`: what was simulated, values as text (numbers in Rust's shortest
 /// round-trip form, vectors as JSON arrays).
@@ -53,13 +111,13 @@ fn mcap_err(e: mcap::McapError) -> TendonError {
 }
 
 pub(super) struct McapSink {
-    w: mcap::Writer<Cursor<Vec<u8>>>,
+    w: mcap::Writer<Out>,
     ids: Vec<u16>,
     seq: Vec<u32>,
 }
 
 impl McapSink {
-    pub(super) fn new(hand: &Hand, opts: &LogOptions) -> Result<McapSink> {
+    pub(super) fn new(hand: &Hand, opts: &LogOptions, target: &McapTarget) -> Result<McapSink> {
         let compression = match opts.compression {
             Compression::None => None,
             Compression::Lz4 => Some(mcap::Compression::Lz4),
@@ -68,7 +126,10 @@ impl McapSink {
         let mut w = mcap::WriteOptions::new()
             .compression(compression)
             .compression_threads(0)
-            .create(Cursor::new(Vec::new()))
+            .create(match target {
+                McapTarget::Bytes => Out::Bytes(Cursor::new(Vec::new())),
+                McapTarget::File(p) => Out::File(AtomicFile::create(p)?.sync_every(SYNC_EVERY)),
+            })
             .map_err(mcap_err)?;
         let toml_text = match &opts.hand_toml {
             Some(t) => t.clone(),
@@ -100,9 +161,12 @@ impl McapSink {
         Ok(McapSink { w, ids, seq })
     }
 
-    pub(super) fn finish(mut self) -> Result<Vec<u8>> {
+    pub(super) fn finish(mut self) -> Result<McapOutput> {
         self.w.finish().map_err(mcap_err)?;
-        Ok(self.w.into_inner().into_inner())
+        Ok(match self.w.into_inner() {
+            Out::Bytes(c) => McapOutput::Bytes(c.into_inner()),
+            Out::File(f) => McapOutput::File(f),
+        })
     }
 }
 

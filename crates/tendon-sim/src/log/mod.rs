@@ -37,7 +37,7 @@ mod json;
 mod live;
 mod scene;
 
-pub use file::hand_metadata;
+pub use file::{McapOutput, McapTarget, hand_metadata};
 pub use live::Live;
 pub use scene::{
     ACTIVE_FORCE_N, ARROW_M_PER_N, frame_id, reference_points, scene_update, tension_color,
@@ -176,34 +176,30 @@ impl Sinks {
 }
 
 /// What a finished [`Logger`] hands back.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug)]
 pub struct LogOutput {
     /// The MCAP file (when one was asked for).
-    pub mcap: Option<Vec<u8>>,
+    pub mcap: Option<McapOutput>,
     /// Wall-clock time spent encoding and writing (s).
     pub busy_s: f64,
 }
 
 impl Logger {
     /// A logger of `hand` (connection offsets `offsets` into f̄, reference barycentre path
-    /// `reference` at every control step from t = 0), writing an MCAP file when `mcap` and
+    /// `reference` at every control step from t = 0), writing an MCAP file to `mcap` when given and
     /// publishing to `live` when given.
     pub fn new(
         hand: &Hand,
         offsets: &[usize],
         reference: &[Vector3<f64>],
         opts: &LogOptions,
-        mcap: bool,
+        mcap: Option<&McapTarget>,
         live: Option<Live>,
     ) -> Result<Logger> {
         let t0 = Instant::now();
         let viz = opts.viz_every.max(1);
         let scene = SceneEncoder::new(hand, &reference_points(reference))?;
-        let mcap = if mcap {
-            Some(McapSink::new(hand, opts)?)
-        } else {
-            None
-        };
+        let mcap = mcap.map(|t| McapSink::new(hand, opts, t)).transpose()?;
         Ok(Logger {
             hand: hand.clone(),
             offsets: offsets.to_vec(),
@@ -317,13 +313,16 @@ pub fn mcap_bytes(res: &SimResult, opts: &LogOptions) -> Result<Vec<u8>> {
         &res.offsets,
         &res.reference_path,
         opts,
-        true,
+        Some(&McapTarget::Bytes),
         None,
     )?;
     for (n, fr) in res.frames.iter().enumerate() {
         log.step(n, fr, n.checked_sub(1).map(|k| &res.records[k]))?;
     }
-    Ok(log.finish()?.mcap.expect("asked for"))
+    match log.finish()?.mcap {
+        Some(McapOutput::Bytes(b)) => Ok(b),
+        _ => unreachable!("bytes asked for"),
+    }
 }
 
 #[cfg(test)]
