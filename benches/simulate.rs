@@ -13,7 +13,8 @@ use tendon_sim::dynamics::System;
 use tendon_sim::reference::{self, Reference};
 use tendon_sim::trajectory::Ellipse;
 use tendon_sim::{
-    Compression, Hand, LogOptions, Logging, McapTarget, SimOptions, mcap_bytes, simulate, simulate_logged,
+    Compression, Hand, LogOptions, Logging, McapTarget, SimOptions, mcap_bytes, simulate,
+    simulate_logged,
 };
 
 fn bench(c: &mut Criterion) {

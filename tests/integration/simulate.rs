@@ -220,6 +220,7 @@ fn the_log_written_while_running_equals_the_replay() {
             viz_every: 3,
             compression,
             hand_toml: None,
+            ..LogOptions::default()
         };
         let dir = std::env::temp_dir().join(format!("tendon-stream-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();

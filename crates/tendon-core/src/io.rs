@@ -239,7 +239,11 @@ mod tests {
         f.write_all(b"XY").unwrap();
         f.seek(SeekFrom::End(0)).unwrap();
         f.write_all(b"end").unwrap();
-        assert_eq!(std::fs::read(&path).unwrap(), b"old", "not before the commit");
+        assert_eq!(
+            std::fs::read(&path).unwrap(),
+            b"old",
+            "not before the commit"
+        );
         f.commit().unwrap();
         let mut want = data.clone();
         want[2..4].copy_from_slice(b"XY");
@@ -260,7 +264,11 @@ mod tests {
         std::fs::write(&path, b"old").unwrap();
         let mut f = AtomicFile::create(&path).unwrap();
         f.write_all(&[7; 100_000]).unwrap();
-        assert_eq!(entries(&d).len(), 2, "the temporary file exists while it is written");
+        assert_eq!(
+            entries(&d).len(),
+            2,
+            "the temporary file exists while it is written"
+        );
         drop(f);
         assert_eq!(entries(&d), ["out.bin"]);
         assert_eq!(std::fs::read(&path).unwrap(), b"old");

@@ -5,7 +5,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tendon_sim::{
     self as sim, Compression, Hand, HandSpec, LogOptions, Logging, McapOutput, McapTarget,
-    SimOptions,
+    Precision, SimOptions,
 };
 
 /// Simulates the three-finger hand of Gabiccini, Branchetti & Bicchi (ICRA 2011), section VI.
@@ -20,6 +20,9 @@ use tendon_sim::{
 ///     compression: chunk compression of the log: "lz4" (default; fast enough that the
 ///         logging thread keeps up with the simulation), "zstd" (smaller files, slower) or
 ///         "none"; anything else raises ValueError before the run.
+///     precision: numbers of the log's own JSON topics: "single" (default; each the nearest
+///         32-bit float, 6-9 digits) or "double" (every digit); the returned arrays are always
+///         the full 64-bit values.
 ///
 /// Returns:
 ///     dict with numpy arrays ``time`` (n), ``object_position`` (n×3, m),
@@ -33,7 +36,7 @@ use tendon_sim::{
 /// Raises:
 ///     ValueError: bad hand description or duration, or a failed simulation.
 #[pyfunction]
-#[pyo3(signature = (hand=None, hand_toml=None, duration=3.0, out=None, viz_every=10, compression="lz4"))]
+#[pyo3(signature = (hand=None, hand_toml=None, duration=3.0, out=None, viz_every=10, compression="lz4", precision="single"))]
 #[allow(clippy::too_many_arguments)]
 fn simulate_hand<'py>(
     py: Python<'py>,
@@ -43,7 +46,13 @@ fn simulate_hand<'py>(
     out: Option<std::path::PathBuf>,
     viz_every: usize,
     compression: &str,
+    precision: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let precision = Precision::parse(precision).ok_or_else(|| {
+        pyo3::exceptions::PyValueError::new_err(format!(
+            "precision {precision:?}: expected single or double"
+        ))
+    })?;
     let compression = Compression::parse(compression).ok_or_else(|| {
         pyo3::exceptions::PyValueError::new_err(format!(
             "compression {compression:?}: expected lz4, zstd or none"
@@ -73,6 +82,7 @@ fn simulate_hand<'py>(
         options: LogOptions {
             viz_every: viz_every.max(1),
             compression,
+            precision,
             hand_toml: Some(text),
         },
         mcap: Some(McapTarget::File(p.clone())),

@@ -38,7 +38,7 @@ pub mod tendons;
 pub mod trajectory;
 
 pub use hand::{DEFAULT_HAND, Hand, HandSpec};
-pub use log::{Compression, Live, LogOptions, McapOutput, McapTarget, mcap_bytes};
+pub use log::{Compression, Live, LogOptions, McapOutput, McapTarget, Precision, mcap_bytes};
 pub use run::{
     Logging, SimOptions, SimResult, Summary, simulate, simulate_logged, simulate_logged_until,
     simulate_with_progress,

@@ -33,7 +33,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 use tendon_sim::{
     self as sim, Compression, Hand, HandSpec, LogOptions, Logging, McapOutput, McapTarget,
-    SimOptions,
+    Precision, SimOptions,
 };
 
 /// Address of `--live` without a value: loopback only.
@@ -74,6 +74,11 @@ pub struct Args {
     /// none.
     #[arg(long, default_value = "lz4")]
     pub compression: String,
+    /// Number precision of the MCAP file's own JSON topics (/tendons, /contacts, ...): single
+    /// (each number the nearest 32-bit float, 6-9 digits: the default, smaller and faster) or
+    /// double (every digit of the 64-bit value).
+    #[arg(long, default_value = "single")]
+    pub precision: String,
     /// Directory for the SVG plots (created if missing).
     #[arg(long)]
     pub plots: Option<PathBuf>,
@@ -128,6 +133,12 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
             args.compression
         ))
     })?;
+    let precision = Precision::parse(&args.precision).ok_or_else(|| {
+        CliError::input(format!(
+            "--precision {}: expected single or double",
+            args.precision
+        ))
+    })?;
     // Every output is checked before the run: a bad path fails now, with nothing written.
     if let Some(out) = &args.out {
         tendon_core::io::check_writable(out, false)?;
@@ -177,6 +188,7 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
         options: LogOptions {
             viz_every: args.viz_every,
             compression,
+            precision,
             hand_toml: Some(text),
         },
         // Streamed into a temporary file by the logging thread; named below when all is well.

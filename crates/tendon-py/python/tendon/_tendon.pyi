@@ -275,10 +275,12 @@ def simulate_hand(
     out: Optional[PathLike] = None,
     viz_every: int = 10,
     compression: str = "lz4",
+    precision: str = "single",
 ) -> Dict[str, Any]:
     """Simulate the three-finger hand; numpy arrays of time, object pose, reference, tensions,
     contact forces and Table I values, plus the JSON summary (see the Rust docs). With ``out``
     the MCAP log is written there (path checked before the run), its chunks compressed with
     ``compression``: "lz4" (default, fast), "zstd" (smaller, slower) or "none"
-    (ValueError otherwise)."""
+    (ValueError otherwise); the numbers of its own JSON topics in ``precision`` "single"
+    (default, the nearest 32-bit float) or "double". The returned arrays are 64-bit."""
     ...

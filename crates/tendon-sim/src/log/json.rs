@@ -1,7 +1,7 @@
 //! The own topics (`/object/reference`, `/object/actual`, `/tendons`, `/contacts`,
 //! `/optimizer`): their complete JSON schemas and the writers of their messages.
 
-use super::nanos;
+use super::{Precision, nanos};
 use crate::hand::Hand;
 use crate::record::StepRecord;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -60,8 +60,10 @@ pub(super) fn schemas() -> [(&'static str, &'static str, String); 5] {
 /// The JSON of the own topics, written straight into a buffer: the bytes of serde_json's
 /// compact form of the same objects (keys in schema order; numbers by serde_json's float and
 /// integer formatters, non-finite numbers as `null`), without its per-key escaping and
-/// serialization calls.
-struct Json<'a>(&'a mut Vec<u8>);
+/// serialization calls. In [`Precision::Single`] every number whose magnitude a normal 32-bit
+/// float holds is written as serde_json writes that `f32` (the shortest decimal that reads
+/// back to it), every other one as its `f64`.
+struct Json<'a>(&'a mut Vec<u8>, Precision);
 
 impl Json<'_> {
     fn raw(&mut self, s: &str) {
@@ -70,11 +72,15 @@ impl Json<'_> {
 
     fn num(&mut self, v: f64) {
         use serde_json::ser::Formatter;
-        if v.is_finite() {
-            // Writing to a Vec cannot fail.
-            let _ = serde_json::ser::CompactFormatter.write_f64(&mut *self.0, v);
-        } else {
+        // Writing to a Vec cannot fail.
+        if !v.is_finite() {
             self.raw("null");
+        } else if self.1 == Precision::Single
+            && (f32::MIN_POSITIVE as f64..=f32::MAX as f64).contains(&v.abs())
+        {
+            let _ = serde_json::ser::CompactFormatter.write_f32(&mut *self.0, v as f32);
+        } else {
+            let _ = serde_json::ser::CompactFormatter.write_f64(&mut *self.0, v);
         }
     }
 
@@ -134,8 +140,8 @@ impl Json<'_> {
 }
 
 /// `/object/reference` (`tendon.ObjectPose`) of the record `r`, orientation `q0`.
-pub(super) fn reference(buf: &mut Vec<u8>, r: &StepRecord, q0: &UnitQuaternion<f64>) {
-    let mut j = Json(buf);
+pub(super) fn reference(buf: &mut Vec<u8>, p: Precision, r: &StepRecord, q0: &UnitQuaternion<f64>) {
+    let mut j = Json(buf, p);
     j.open_stamped(r.t);
     j.v3(r#","position":"#, &r.reference);
     j.quat(r#","orientation":"#, q0);
@@ -143,8 +149,8 @@ pub(super) fn reference(buf: &mut Vec<u8>, r: &StepRecord, q0: &UnitQuaternion<f
 }
 
 /// `/object/actual` (`tendon.ObjectState`) of the record `r`.
-pub(super) fn actual(buf: &mut Vec<u8>, r: &StepRecord) {
-    let mut j = Json(buf);
+pub(super) fn actual(buf: &mut Vec<u8>, p: Precision, r: &StepRecord) {
+    let mut j = Json(buf, p);
     j.open_stamped(r.t);
     j.v3(r#","position":"#, &r.position);
     j.quat(r#","orientation":"#, &r.orientation);
@@ -154,8 +160,8 @@ pub(super) fn actual(buf: &mut Vec<u8>, r: &StepRecord) {
 }
 
 /// `/tendons` (`tendon.Tensions`) of the record `r`.
-pub(super) fn tendons(buf: &mut Vec<u8>, r: &StepRecord) {
-    let mut j = Json(buf);
+pub(super) fn tendons(buf: &mut Vec<u8>, p: Precision, r: &StepRecord) {
+    let mut j = Json(buf, p);
     j.open_stamped(r.t);
     j.raw(r#","tensions":"#);
     j.nums(&r.tensions);
@@ -166,8 +172,14 @@ pub(super) fn tendons(buf: &mut Vec<u8>, r: &StepRecord) {
 
 /// `/contacts` (`tendon.Contacts`) of the record `r` (`offsets`: first force component of
 /// every connection).
-pub(super) fn contacts(buf: &mut Vec<u8>, hand: &Hand, offsets: &[usize], r: &StepRecord) {
-    let mut j = Json(buf);
+pub(super) fn contacts(
+    buf: &mut Vec<u8>,
+    p: Precision,
+    hand: &Hand,
+    offsets: &[usize],
+    r: &StepRecord,
+) {
+    let mut j = Json(buf, p);
     j.open_stamped(r.t);
     j.raw(r#","contacts":["#);
     for (ci, c) in hand.connections.iter().enumerate() {
@@ -194,8 +206,8 @@ pub(super) fn contacts(buf: &mut Vec<u8>, hand: &Hand, offsets: &[usize], r: &St
 }
 
 /// `/optimizer` (`tendon.Optimizer`) of the record `r`.
-pub(super) fn optimizer(buf: &mut Vec<u8>, r: &StepRecord) {
-    let mut j = Json(buf);
+pub(super) fn optimizer(buf: &mut Vec<u8>, p: Precision, r: &StepRecord) {
+    let mut j = Json(buf, p);
     j.open_stamped(r.t);
     j.raw(r#","status":"#);
     j.str(r.status);
@@ -311,6 +323,7 @@ mod tests {
         max_sigma: f64,
     }
 
+    /// In double precision: serde_json's bytes of the records.
     #[test]
     fn the_json_writers_match_serde_json() {
         let opts = crate::run::SimOptions {
@@ -327,7 +340,7 @@ mod tests {
         for r in &res.records {
             let t = r.t;
             let mut b = Vec::new();
-            reference(&mut b, r, &q0);
+            reference(&mut b, Precision::Double, r, &q0);
             assert_eq!(
                 b,
                 serde(&JPose {
@@ -337,7 +350,7 @@ mod tests {
                 })
             );
             b.clear();
-            actual(&mut b, r);
+            actual(&mut b, Precision::Double, r);
             assert_eq!(
                 b,
                 serde(&JState {
@@ -349,7 +362,7 @@ mod tests {
                 })
             );
             b.clear();
-            tendons(&mut b, r);
+            tendons(&mut b, Precision::Double, r);
             assert_eq!(
                 b,
                 serde(&JTensions {
@@ -359,7 +372,7 @@ mod tests {
                 })
             );
             b.clear();
-            contacts(&mut b, hand, &res.offsets, r);
+            contacts(&mut b, Precision::Double, hand, &res.offsets, r);
             let contacts = JContacts {
                 timestamp: jtime(t),
                 contacts: hand
@@ -382,7 +395,7 @@ mod tests {
             };
             assert_eq!(b, serde(&contacts));
             b.clear();
-            optimizer(&mut b, r);
+            optimizer(&mut b, Precision::Double, r);
             assert_eq!(
                 b,
                 serde(&JOptimizer {
@@ -394,5 +407,77 @@ mod tests {
                 })
             );
         }
+    }
+
+    /// Every number of a single-precision message against the double-precision one.
+    fn same_but_rounded(single: &serde_json::Value, double: &serde_json::Value, n: &mut usize) {
+        use serde_json::Value;
+        match (single, double) {
+            (Value::Number(a), Value::Number(b)) => {
+                let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+                if (f32::MIN_POSITIVE as f64..=f32::MAX as f64).contains(&b.abs()) {
+                    // The decimal reads back to the value's nearest f32 (half an f32 unit from
+                    // the value, and the decimal at most half a unit from that f32).
+                    assert_eq!(a as f32, b as f32, "{a} for {b}");
+                    assert!(
+                        (a - b).abs() <= f32::EPSILON as f64 * b.abs(),
+                        "{a} for {b}"
+                    );
+                } else {
+                    assert_eq!(a, b);
+                }
+                *n += 1;
+            }
+            (Value::Array(a), Value::Array(b)) => {
+                assert_eq!(a.len(), b.len());
+                a.iter().zip(b).for_each(|(x, y)| same_but_rounded(x, y, n));
+            }
+            (Value::Object(a), Value::Object(b)) => {
+                assert!(a.keys().eq(b.keys()), "the same keys in the same order");
+                a.values()
+                    .zip(b.values())
+                    .for_each(|(x, y)| same_but_rounded(x, y, n));
+            }
+            (a, b) => assert_eq!(a, b),
+        }
+    }
+
+    /// In single precision: the same messages with every number the nearest 32-bit float
+    /// (values outside its normal range, like 1e-40 or 1e300, stay as they are), and shorter.
+    #[test]
+    fn single_precision_rounds_every_number_to_its_f32() {
+        let opts = crate::run::SimOptions {
+            duration: 0.02,
+            settle: 0.01,
+            preload: 0.01,
+        };
+        let mut res = crate::run::simulate(&Hand::default_hand(), &opts).unwrap();
+        res.records[2].cost = 1e300;
+        res.records[2].max_sigma_commanded = -1e-40;
+        res.records[3].cost = f64::NAN;
+        let (hand, q0) = (&res.hand, res.hand.initial[res.hand.object].rotation);
+        let (mut numbers, mut sizes) = (0, [0, 0]);
+        for r in &res.records {
+            let write = |p: Precision| -> Vec<Vec<u8>> {
+                let mut all = vec![Vec::new(); 5];
+                reference(&mut all[0], p, r, &q0);
+                actual(&mut all[1], p, r);
+                tendons(&mut all[2], p, r);
+                contacts(&mut all[3], p, hand, &res.offsets, r);
+                optimizer(&mut all[4], p, r);
+                all
+            };
+            for (a, b) in write(Precision::Single)
+                .iter()
+                .zip(&write(Precision::Double))
+            {
+                let parse = |v: &[u8]| serde_json::from_slice::<serde_json::Value>(v).unwrap();
+                same_but_rounded(&parse(a), &parse(b), &mut numbers);
+                sizes[0] += a.len();
+                sizes[1] += b.len();
+            }
+        }
+        assert!(numbers > 1000, "{numbers}");
+        assert!(sizes[0] * 4 < sizes[1] * 3, "{sizes:?}");
     }
 }

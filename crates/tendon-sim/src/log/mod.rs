@@ -15,7 +15,8 @@
 //! - `/object/reference/pose`, `/object/actual/pose` (`foxglove.PoseInFrame`, frame `palm`),
 //!   every `viz_every` control steps: the 3-D panel draws their history as the two paths.
 //!
-//! Own topics (JSON with complete JSON schemas, every control step):
+//! Own topics (JSON with complete JSON schemas, every control step; numbers in single precision
+//! by default, [`Precision`]):
 //! - `/object/reference`, `/object/actual`: `{timestamp, position {x,y,z}, orientation {x,y,z,w}}`
 //!   (`actual` also `velocity`, `angular_velocity`, {P});
 //! - `/tendons`: `{timestamp, tensions [all r commanded], actual [means over the period]}`;
@@ -79,6 +80,29 @@ impl Compression {
     }
 }
 
+/// Number precision of the own (JSON) topics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Precision {
+    /// Every number as the nearest 32-bit float, written as the shortest decimal that reads
+    /// back to it (6-9 significant digits; magnitudes outside the float's normal range, about
+    /// 1.2e-38 to 3.4e38, as 64-bit): the default, about 30 % less text to format and compress.
+    #[default]
+    Single,
+    /// Every number as its 64-bit value (up to 17 significant digits).
+    Double,
+}
+
+impl Precision {
+    /// Parses `single` or `double`.
+    pub fn parse(s: &str) -> Option<Precision> {
+        match s {
+            "single" => Some(Precision::Single),
+            "double" => Some(Precision::Double),
+            _ => None,
+        }
+    }
+}
+
 /// Options of the log.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogOptions {
@@ -86,6 +110,8 @@ pub struct LogOptions {
     pub viz_every: usize,
     /// Chunk compression.
     pub compression: Compression,
+    /// Number precision of the own topics.
+    pub precision: Precision,
     /// The hand description as TOML text, for the attachment `hand.toml`; when `None` the
     /// description is serialized from the hand's [`crate::hand::HandSpec`].
     pub hand_toml: Option<String>,
@@ -96,6 +122,7 @@ impl Default for LogOptions {
         LogOptions {
             viz_every: 10,
             compression: Compression::default(),
+            precision: Precision::default(),
             hand_toml: None,
         }
     }
@@ -151,6 +178,7 @@ pub struct Logger {
     viz: usize,
     /// The object's initial orientation: the orientation of its reference pose.
     q0: UnitQuaternion<f64>,
+    precision: Precision,
     sinks: Sinks,
     buf: Vec<u8>,
     busy: Duration,
@@ -207,6 +235,7 @@ impl Logger {
             scene,
             viz,
             q0: hand.initial[hand.object].rotation,
+            precision: opts.precision,
             sinks: Sinks { mcap, live },
             buf: Vec::with_capacity(1 << 14),
             busy: t0.elapsed(),
@@ -266,6 +295,7 @@ impl Logger {
                 q0,
                 sinks,
                 buf,
+                precision,
                 ..
             } = self;
             let mut put = |ch: usize, write: &dyn Fn(&mut Vec<u8>)| {
@@ -273,11 +303,12 @@ impl Logger {
                 write(buf);
                 sinks.put(ch, t, buf)
             };
-            put(OREF, &|b| json::reference(b, r, q0))?;
-            put(OACT, &|b| json::actual(b, r))?;
-            put(TENDONS, &|b| json::tendons(b, r))?;
-            put(CONTACTS, &|b| json::contacts(b, hand, offsets, r))?;
-            put(OPTIMIZER, &|b| json::optimizer(b, r))?;
+            let p = *precision;
+            put(OREF, &|b| json::reference(b, p, r, q0))?;
+            put(OACT, &|b| json::actual(b, p, r))?;
+            put(TENDONS, &|b| json::tendons(b, p, r))?;
+            put(CONTACTS, &|b| json::contacts(b, p, hand, offsets, r))?;
+            put(OPTIMIZER, &|b| json::optimizer(b, p, r))?;
         }
         self.busy += t0.elapsed();
         Ok(())
