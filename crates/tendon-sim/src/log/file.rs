@@ -126,12 +126,6 @@ impl McapSink {
         let mut w = mcap::WriteOptions::new()
             .compression(compression)
             .compression_threads(0)
-            .compression_level(
-                std::env::var("TLEVEL")
-                    .ok()
-                    .and_then(|v| v.parse::<i32>().ok())
-                    .unwrap_or(0) as u32,
-            )
             .create(match target {
                 McapTarget::Bytes => Out::Bytes(Cursor::new(Vec::new())),
                 McapTarget::File(p) => Out::File(AtomicFile::create(p)?.sync_every(SYNC_EVERY)),
