@@ -205,19 +205,21 @@ impl DerefMut for Envelope {
 
 impl Envelope {
     /// The envelope of the matrices Σ k g gᵀ over columns touching the body sets `columns`
-    /// (`bodies` bodies, 6 rows each).
+    /// (`bodies` bodies, 6 rows each): block (I, J) is nonzero where some column touches both
+    /// bodies (and the diagonal); the blocks inside the envelope that stay zero in the factor
+    /// (a finger's first phalanges in the object's rows) are skipped.
     pub fn for_columns<'a>(bodies: usize, columns: impl IntoIterator<Item = &'a [usize]>) -> Self {
-        let mut low: Vec<usize> = (0..bodies).collect();
+        let mut touch = vec![false; bodies * bodies];
         for set in columns {
-            if let Some(&m) = set.iter().min() {
-                for &b in set {
-                    low[b] = low[b].min(m);
+            for &b in set {
+                for &c in set {
+                    touch[b * bodies + c] = true;
                 }
             }
         }
-        Envelope(envelope::Envelope::new(
-            (0..6 * bodies).map(|i| 6 * low[i / 6]).collect(),
-        ))
+        Envelope(envelope::Envelope::with_blocks(bodies, |i, j| {
+            touch[i * bodies + j]
+        }))
     }
 
     /// Zeroes the matrix (every row through the end of its diagonal block, which

@@ -20,6 +20,9 @@ pub const BLOCK: usize = 6;
 pub struct Envelope {
     n: usize,
     first: Vec<usize>,
+    /// nb × nb, row-major: whether block (I, J), J ≤ I, of the factor L can be nonzero (the
+    /// matrix's block pattern and its fill).
+    pattern: Vec<bool>,
     /// Row-major lower triangle (entries left of `first[i]` unused).
     a: Vec<f64>,
     /// Whether the AVX2/FMA kernels run ([`simd_available`]).
@@ -28,7 +31,7 @@ pub struct Envelope {
 
 impl Envelope {
     /// The zero matrix whose row i starts at column `first[i]` (its dimension is
-    /// `first.len()`).
+    /// `first.len()`), every block inside the envelope possibly nonzero.
     ///
     /// # Panics
     /// When the dimension is not a multiple of [`BLOCK`] or `first` is not a multiple of
@@ -47,9 +50,48 @@ impl Envelope {
                 "envelope row {i} starts at {f}"
             );
         }
+        let nb = n / BLOCK;
+        let pattern = (0..nb * nb)
+            .map(|ij| {
+                let (i, j) = (ij / nb, ij % nb);
+                j <= i && BLOCK * j >= first[BLOCK * i]
+            })
+            .collect();
+        Self::with_pattern(n, first, pattern)
+    }
+
+    /// The zero matrix of `blocks` × `blocks` blocks whose lower block (I, J), J ≤ I, is
+    /// nonzero where `nonzero(I, J)` says so (the diagonal always): its envelope, and the
+    /// blocks inside it that stay zero in the factor too (no block K < J couples I and J), which
+    /// the factorization skips. Skipping them changes no result: they are
+    /// exact zeros. (The substitutions run over the whole envelope rows: skipping the zero
+    /// blocks there saved less than the bookkeeping cost.)
+    pub fn with_blocks(blocks: usize, nonzero: impl Fn(usize, usize) -> bool) -> Self {
+        let nb = blocks;
+        // Symbolic factorization by blocks: L_IJ ≠ 0 when A_IJ ≠ 0 or some K < J has
+        // L_IK ≠ 0 and L_JK ≠ 0.
+        let mut pattern = vec![false; nb * nb];
+        for i in 0..nb {
+            for j in 0..=i {
+                pattern[i * nb + j] = i == j
+                    || nonzero(i, j)
+                    || (0..j).any(|k| pattern[i * nb + k] && pattern[j * nb + k]);
+            }
+        }
+        let first = (0..BLOCK * nb)
+            .map(|r| {
+                let i = r / BLOCK;
+                BLOCK * (0..=i).find(|&j| pattern[i * nb + j]).unwrap_or(i)
+            })
+            .collect();
+        Self::with_pattern(BLOCK * nb, first, pattern)
+    }
+
+    fn with_pattern(n: usize, first: Vec<usize>, pattern: Vec<bool>) -> Self {
         Envelope {
             n,
             first,
+            pattern,
             a: vec![0.0; n * n],
             simd: simd_available(),
         }
@@ -99,14 +141,14 @@ impl Envelope {
 
     /// Factors in place; `false` when the matrix is not positive definite.
     pub fn factor(&mut self) -> bool {
-        let (n, first, a) = (self.n, &self.first, &mut self.a);
+        let (n, pattern, a) = (self.n, self.pattern.as_slice(), &mut self.a);
         if self.simd {
             with_simd(
                 #[inline(always)]
-                || factor_envelope::<Fused>(n, first, a),
+                || factor_envelope::<Fused>(n, pattern, a),
             )
         } else {
-            factor_envelope::<Plain>(n, first, a)
+            factor_envelope::<Plain>(n, pattern, a)
         }
     }
 
@@ -188,24 +230,25 @@ fn sub_mul_t<M: MulAdd>(t: &mut Block, a: &[f64], n: usize, (bi, bj, bk): (usize
     }
 }
 
-/// The envelope Cholesky of [`Envelope::factor`] (`a` row-major n × n, row i from `first[i]`,
-/// which is a multiple of six) by 6 × 6 blocks, one per pair of bodies (block Cholesky–Crout):
+/// The envelope Cholesky of [`Envelope::factor`] (`a` row-major n × n, `pattern` the blocks of
+/// L that can be nonzero) by 6 × 6 blocks, one per pair of bodies (block Cholesky–Crout):
 /// for block column J, L_JJ = chol(A_JJ − Σ_K L_JK L_JKᵀ) and, for every block row I below
-/// whose envelope reaches J, L_IJ = (A_IJ − Σ_K L_IK L_JKᵀ) L_JJ⁻ᵀ by substitution, K running
-/// over the blocks inside both envelopes. The element operations are those of the scalar
+/// with L_IJ in the pattern, L_IJ = (A_IJ − Σ_K L_IK L_JKᵀ) L_JJ⁻ᵀ by substitution, K running
+/// over the blocks in the pattern of both rows (the others are exact zeros). The element operations are those of the scalar
 /// column-by-column Cholesky in another order; whole blocks keep the inner loops at fixed
 /// length six (unrolled, in registers) instead of the many short inner products of the scalar
 /// form, whose loop overhead dominated.
 #[inline(always)]
-fn factor_envelope<M: MulAdd>(n: usize, first: &[usize], a: &mut [f64]) -> bool {
+fn factor_envelope<M: MulAdd>(n: usize, pattern: &[bool], a: &mut [f64]) -> bool {
     let nb = n / 6;
-    let low = |b: usize| first[6 * b] / 6;
+    let nonzero = |i: usize, j: usize| pattern[i * nb + j];
     for j in 0..nb {
-        let lj = low(j);
         let mut s = [[0.0; 6]; 6];
         load(a, n, j, j, &mut s);
-        for k in lj..j {
-            sub_mul_t::<M>(&mut s, a, n, (j, j, k));
+        for k in 0..j {
+            if nonzero(j, k) {
+                sub_mul_t::<M>(&mut s, a, n, (j, j, k));
+            }
         }
         let mut inv = [0.0; 6];
         for c in 0..6 {
@@ -229,14 +272,15 @@ fn factor_envelope<M: MulAdd>(n: usize, first: &[usize], a: &mut [f64]) -> bool 
         }
         store(a, n, j, j, &s);
         for i in j + 1..nb {
-            let li = low(i);
-            if li > j {
+            if !nonzero(i, j) {
                 continue;
             }
             let mut t = [[0.0; 6]; 6];
             load(a, n, i, j, &mut t);
-            for k in li.max(lj)..j {
-                sub_mul_t::<M>(&mut t, a, n, (i, j, k));
+            for k in 0..j {
+                if nonzero(i, k) && nonzero(j, k) {
+                    sub_mul_t::<M>(&mut t, a, n, (i, j, k));
+                }
             }
             // T L_JJ⁻ᵀ column by column on the columns of T (rows of its transpose):
             // col_c = (col_c − Σ_{c'<c} L_cc' col_c') / L_cc.
@@ -430,5 +474,60 @@ mod tests {
         }
         let mut bad = Envelope::new(first);
         assert!(!bad.factor(), "the zero matrix is not positive definite");
+    }
+
+    /// An arrow of two chains of two blocks each and a last block coupled to the end of each
+    /// chain (the hand's fingers and object): the blocks between are zero in the factor too.
+    /// The factor that skips them equals, bit for bit, the one over the whole envelope, and
+    /// both equal the dense Cholesky.
+    #[test]
+    fn skipped_zero_blocks_change_nothing() {
+        let nb = 5;
+        let couples = |i: usize, j: usize| {
+            let (i, j) = (i.max(j), i.min(j));
+            i == j || (i == 1 && j == 0) || (i == 3 && j == 2) || (i == 4 && (j == 1 || j == 3))
+        };
+        let sparse = Envelope::with_blocks(nb, couples);
+        let n = 6 * nb;
+        assert_eq!(
+            sparse.first()[24],
+            6,
+            "the last block's envelope starts at block 1"
+        );
+        assert!(
+            !sparse.pattern[4 * nb + 2],
+            "block (4, 2) stays zero: no fill"
+        );
+        let mut whole = Envelope::new(sparse.first().to_vec());
+        let dense = DMatrix::from_fn(n, n, |i, j| {
+            if i == j {
+                8.0
+            } else if couples(i / 6, j / 6) {
+                ((i * 7 + j * 7 + i * j) % 11) as f64 / 11.0 - 0.5
+            } else {
+                0.0
+            }
+        });
+        let l = dense.clone().cholesky().unwrap().l();
+        for simd in [true, false] {
+            let mut sparse = sparse.clone();
+            sparse.set_simd(simd);
+            whole.set_simd(simd);
+            for env in [&mut sparse, &mut whole] {
+                for i in 0..n {
+                    for j in env.first()[i]..=i {
+                        env.storage_mut()[i * n + j] = dense[(i, j)];
+                    }
+                }
+                assert!(env.factor());
+            }
+            for i in 0..n {
+                for j in 0..=i {
+                    assert_eq!(sparse.get(i, j).to_bits(), whole.get(i, j).to_bits());
+                    assert!((sparse.get(i, j) - l[(i, j)]).abs() < 1e-12, "L[{i}][{j}]");
+                }
+            }
+            assert_eq!(sparse.get(25, 13), 0.0);
+        }
     }
 }
