@@ -83,3 +83,29 @@ def open_default():
 
     root = pathlib.Path(__file__).resolve().parents[2]
     return (root / "crates/tendon-sim/src/hand.toml").read_text()
+
+
+def test_precision_is_chosen_and_checked(tmp_path):
+    # The own topics' numbers: the nearest 32-bit float by default, every digit with "double";
+    # the returned arrays are the 64-bit values either way.
+    tensions = {}
+    for arg in [None, "single", "double"]:
+        out = tmp_path / f"{arg}.mcap"
+        kw = {} if arg is None else {"precision": arg}
+        res = tendon.simulate_hand(duration=0.01, out=str(out), **kw)
+        with open(out, "rb") as f:
+            logged = [
+                json.loads(m.data)["tensions"]
+                for _, _, m in make_reader(f).iter_messages(topics=["/tendons"])
+            ]
+        tensions[arg] = (np.array(logged), res["tensions"])
+    for arg in [None, "single"]:
+        logged, exact = tensions[arg]
+        assert np.array_equal(logged.astype(np.float32), exact.astype(np.float32))
+        assert not np.array_equal(logged, exact)
+    logged, exact = tensions["double"]
+    assert np.array_equal(logged, exact)
+    bad = tmp_path / "bad.mcap"
+    with pytest.raises(ValueError, match="precision"):
+        tendon.simulate_hand(duration=0.01, out=str(bad), precision="half")
+    assert not bad.exists()

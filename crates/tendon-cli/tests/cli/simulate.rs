@@ -103,6 +103,11 @@ fn bad_input_exits_2_with_one_line() {
         "--viz-every must be at least 1",
     );
     refused(
+        &[&d[..], &["--precision", "half"]].concat(),
+        None,
+        "--precision half: expected single or double",
+    );
+    refused(
         &[&d[..], &["--hand", "/nonexistent/hand.toml"]].concat(),
         None,
         "/nonexistent/hand.toml",
