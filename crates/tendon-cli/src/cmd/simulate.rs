@@ -59,8 +59,9 @@ pub struct Args {
     /// Simulated time (s).
     #[arg(long, default_value_t = 3.0)]
     pub duration: f64,
-    /// Output MCAP file. Without it (and without --live) nothing is logged: the run gives its
-    /// summary and plots only.
+    /// Output MCAP file, streamed while the run goes on under a temporary name beside it and
+    /// named at the end (whole or not at all). Without it (and without --live) nothing is
+    /// logged: the run gives its summary and plots only.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Serve the run over the Foxglove WebSocket protocol at ADDR (host:port; 127.0.0.1:8765
