@@ -29,8 +29,9 @@ pub struct AtomicFile {
 }
 
 impl AtomicFile {
-    /// Creates the temporary file for `path` (`.NAME.tmpPID` in the same directory).
-    pub fn create(path: &Path) -> Result<AtomicFile> {
+    /// The temporary file of `path` while it is written: `.NAME.tmpPID` in the same directory
+    /// (for a process that must remove it itself when it exits without unwinding).
+    pub fn temporary_path(path: &Path) -> Result<PathBuf> {
         let dir = path
             .parent()
             .filter(|p| !p.as_os_str().is_empty())
@@ -38,11 +39,16 @@ impl AtomicFile {
         let file_name = path.file_name().ok_or_else(|| {
             TendonError::InvalidArgument(format!("{}: not a file path", path.display()))
         })?;
-        let tmp = dir.join(format!(
+        Ok(dir.join(format!(
             ".{}.tmp{}",
             file_name.to_string_lossy(),
             std::process::id()
-        ));
+        )))
+    }
+
+    /// Creates the temporary file for `path` ([`AtomicFile::temporary_path`]).
+    pub fn create(path: &Path) -> Result<AtomicFile> {
+        let tmp = Self::temporary_path(path)?;
         let file = File::create(&tmp).map_err(|e| io_error(path, e))?;
         Ok(AtomicFile {
             path: path.to_path_buf(),

@@ -149,7 +149,11 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
     }
     let live_addr = args.live.as_deref().map(live_addr).transpose()?;
     // From here on, Ctrl-C stops the run at its next step and the files are still finished.
-    let stop = interrupt::watch()?;
+    let unfinished = match &args.out {
+        Some(out) => vec![tendon_core::io::AtomicFile::temporary_path(out)?],
+        None => Vec::new(),
+    };
+    let stop = interrupt::watch(unfinished)?;
     let (spec, text) = match &args.hand {
         Some(p) => {
             let text = std::fs::read_to_string(p)

@@ -235,3 +235,57 @@ fn ctrl_c_stops_a_run_with_out_and_finishes_its_log() {
         std::thread::sleep(std::time::Duration::from_secs(1))
     });
 }
+
+/// A second Ctrl-C exits at once (130) and leaves no file: neither the log nor its temporary
+/// file, which the logging thread had been streaming. The run is live so that the first Ctrl-C
+/// is followed by the server's 200 ms farewell, in which the second one lands.
+#[test]
+fn a_second_ctrl_c_exits_at_once_and_leaves_no_file() {
+    use std::io::{BufRead, BufReader, Read};
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let dir = scratch("simulate-sigint-twice");
+    let out = dir.join("run.mcap");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_tendon"))
+        .args(["simulate", "--live", "127.0.0.1:0", "--duration", "30"])
+        .args(["--out", &out.display().to_string(), "--quiet"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts tendon");
+    let mut stderr = BufReader::new(child.stderr.take().expect("piped"));
+    let mut line = String::new();
+    stderr.read_line(&mut line).unwrap();
+    assert!(line.contains("serving the run at"), "{line}");
+    std::thread::sleep(Duration::from_millis(500));
+    let interrupt = || {
+        let kill = Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .expect("runs kill");
+        assert!(kill.success());
+    };
+    interrupt();
+    std::thread::sleep(Duration::from_millis(50));
+    interrupt();
+    let sent = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().expect("waits") {
+            break s;
+        }
+        if sent.elapsed() > Duration::from_secs(15) {
+            let _ = child.kill();
+            panic!("tendon simulate still runs 15 s after two SIGINTs");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let mut rest = String::new();
+    stderr.read_to_string(&mut rest).unwrap();
+    assert_eq!(status.code(), Some(130), "{rest}");
+    assert!(rest.contains("interrupted twice"), "{rest}");
+    let left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(left.is_empty(), "nothing left behind: {left:?}");
+}

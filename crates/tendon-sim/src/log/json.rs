@@ -323,15 +323,20 @@ mod tests {
         max_sigma: f64,
     }
 
-    /// In double precision: serde_json's bytes of the records.
-    #[test]
-    fn the_json_writers_match_serde_json() {
+    /// The records of a 20-step run of the default hand.
+    fn short_run() -> crate::record::SimResult {
         let opts = crate::run::SimOptions {
             duration: 0.02,
             settle: 0.01,
             preload: 0.01,
         };
-        let mut res = crate::run::simulate(&Hand::default_hand(), &opts).unwrap();
+        crate::run::simulate(&Hand::default_hand(), &opts).unwrap()
+    }
+
+    /// In double precision: serde_json's bytes of the records.
+    #[test]
+    fn the_json_writers_match_serde_json() {
+        let mut res = short_run();
         // Non-finite numbers are written as null, as serde_json does.
         res.records[3].cost = f64::NAN;
         res.records[4].actual_tensions[2] = f64::INFINITY;
@@ -446,12 +451,7 @@ mod tests {
     /// (values outside its normal range, like 1e-40 or 1e300, stay as they are), and shorter.
     #[test]
     fn single_precision_rounds_every_number_to_its_f32() {
-        let opts = crate::run::SimOptions {
-            duration: 0.02,
-            settle: 0.01,
-            preload: 0.01,
-        };
-        let mut res = crate::run::simulate(&Hand::default_hand(), &opts).unwrap();
+        let mut res = short_run();
         res.records[2].cost = 1e300;
         res.records[2].max_sigma_commanded = -1e-40;
         res.records[3].cost = f64::NAN;
