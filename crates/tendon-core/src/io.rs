@@ -5,6 +5,7 @@ use crate::error::{Result, TendonError};
 use std::fs::File;
 use std::io::{BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
+use std::thread::JoinHandle;
 
 /// Writes `bytes` to `path` atomically (temporary file in the same directory, fsync, rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
@@ -16,22 +17,32 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 /// A file written whole or not at all, streamed: the bytes go to a temporary file beside
 /// `path` (buffered), and [`AtomicFile::commit`] syncs it and renames it to `path`. Dropped
 /// without a commit (an error, a panic), it removes the temporary file and leaves `path` as it
-/// was. With [`AtomicFile::sync_every`] the data already written is also handed to the disk
-/// every so many bytes, so the final sync has little left to wait for.
+/// was (unless [`AtomicFile::remove_target`] removed it). With [`AtomicFile::sync_every`] the
+/// data already written is also handed to the disk every so many bytes, on a thread of its own
+/// (the writer goes on meanwhile), so the final sync has little left to wait for.
+///
+/// A `path` that exists and is not a regular file (`/dev/null`, a named pipe) is written
+/// directly: there is nothing to replace, and renaming over it would replace the device itself.
 #[derive(Debug)]
 pub struct AtomicFile {
     path: PathBuf,
-    tmp: PathBuf,
+    /// The temporary file; `None` when `path` is written directly.
+    tmp: Option<PathBuf>,
     file: Option<BufWriter<File>>,
     written: u64,
     synced: u64,
     sync_every: Option<u64>,
+    /// The sync of the data written so far, running on its own thread.
+    syncing: Option<JoinHandle<std::io::Result<()>>>,
+    /// The removal of the file that was at `path` ([`AtomicFile::remove_target`]).
+    removing: Option<JoinHandle<std::io::Result<()>>>,
 }
 
 impl AtomicFile {
-    /// The temporary file of `path` while it is written: `.NAME.tmpPID` in the same directory
-    /// (for a process that must remove it itself when it exits without unwinding).
-    pub fn temporary_path(path: &Path) -> Result<PathBuf> {
+    /// The files an [`AtomicFile`] for `path` may hold beside it while it works: the temporary
+    /// file `.NAME.tmpPID` and the replaced file on its way out, `.NAME.oldPID` (for a process
+    /// that must remove them itself when it exits without unwinding).
+    pub fn scratch_paths(path: &Path) -> Result<[PathBuf; 2]> {
         let dir = path
             .parent()
             .filter(|p| !p.as_os_str().is_empty())
@@ -39,17 +50,30 @@ impl AtomicFile {
         let file_name = path.file_name().ok_or_else(|| {
             TendonError::InvalidArgument(format!("{}: not a file path", path.display()))
         })?;
-        Ok(dir.join(format!(
-            ".{}.tmp{}",
-            file_name.to_string_lossy(),
-            std::process::id()
-        )))
+        let name = |kind: &str| {
+            dir.join(format!(
+                ".{}.{kind}{}",
+                file_name.to_string_lossy(),
+                std::process::id()
+            ))
+        };
+        Ok([name("tmp"), name("old")])
     }
 
-    /// Creates the temporary file for `path` ([`AtomicFile::temporary_path`]).
+    /// Creates the temporary file for `path` (the first of [`AtomicFile::scratch_paths`]), or
+    /// opens `path` itself when it exists and is not a regular file.
     pub fn create(path: &Path) -> Result<AtomicFile> {
-        let tmp = Self::temporary_path(path)?;
-        let file = File::create(&tmp).map_err(|e| io_error(path, e))?;
+        let special = std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir());
+        let (file, tmp) = if special {
+            let f = File::options().write(true).open(path);
+            (f.map_err(|e| io_error(path, e))?, None)
+        } else {
+            let [tmp, _] = Self::scratch_paths(path)?;
+            (
+                File::create(&tmp).map_err(|e| io_error(path, e))?,
+                Some(tmp),
+            )
+        };
         Ok(AtomicFile {
             path: path.to_path_buf(),
             tmp,
@@ -57,13 +81,32 @@ impl AtomicFile {
             written: 0,
             synced: 0,
             sync_every: None,
+            syncing: None,
+            removing: None,
         })
     }
 
-    /// Also syncs the data written so far whenever another `bytes` bytes have been written.
+    /// Also syncs the data written so far whenever another `bytes` bytes have been written (in
+    /// the background: one sync at a time on a thread of its own; a failure is reported by the
+    /// next write past the threshold or by [`AtomicFile::commit`]).
     pub fn sync_every(mut self, bytes: u64) -> AtomicFile {
         self.sync_every = Some(bytes.max(1));
         self
+    }
+
+    /// Removes the regular file now at the target path, in the background (renamed aside at
+    /// once, deleted on a thread of its own), instead of replacing it at the commit: deleting a
+    /// large file takes milliseconds on a filesystem mounted with `discard`, which a long stream
+    /// pays while it is written rather than when it is done. Until the commit there is then no
+    /// file at the path, and an error on the way leaves none.
+    pub fn remove_target(mut self) -> Result<AtomicFile> {
+        let regular = std::fs::symlink_metadata(&self.path).is_ok_and(|m| m.is_file());
+        if self.tmp.is_some() && regular {
+            let [_, old] = Self::scratch_paths(&self.path)?;
+            std::fs::rename(&self.path, &old).map_err(|e| self.error(e))?;
+            self.removing = Some(std::thread::spawn(move || std::fs::remove_file(old)));
+        }
+        Ok(self)
     }
 
     /// The target path.
@@ -85,15 +128,32 @@ impl AtomicFile {
         let mut w = self.file.take().expect("present until commit");
         let result = (|| {
             w.flush()?;
-            w.get_ref().sync_all()?;
-            std::fs::rename(&self.tmp, &self.path)
+            join(self.syncing.take())?;
+            if let Some(tmp) = &self.tmp {
+                w.get_ref().sync_all()?;
+                std::fs::rename(tmp, &self.path)?;
+            }
+            Ok(())
         })();
         drop(w);
+        let removed = join(self.removing.take());
         if let Err(e) = result {
-            let _ = std::fs::remove_file(&self.tmp);
+            if let Some(tmp) = &self.tmp {
+                let _ = std::fs::remove_file(tmp);
+            }
             return Err(io_error(&self.path, e));
         }
-        Ok(())
+        removed.map_err(|e| self.error(e))
+    }
+}
+
+/// Waits for a background file operation, if one runs, and returns its result.
+fn join(h: Option<JoinHandle<std::io::Result<()>>>) -> std::io::Result<()> {
+    match h {
+        Some(h) => h
+            .join()
+            .unwrap_or_else(|_| Err(std::io::Error::other("a file thread panicked"))),
+        None => Ok(()),
     }
 }
 
@@ -102,11 +162,15 @@ impl Write for AtomicFile {
         let n = self.inner().write(buf)?;
         self.written += n as u64;
         if let Some(every) = self.sync_every
+            && self.tmp.is_some()
             && self.written - self.synced >= every
+            && self.syncing.as_ref().is_none_or(|h| h.is_finished())
         {
+            join(self.syncing.take())?;
             let w = self.inner();
             w.flush()?;
-            w.get_ref().sync_data()?;
+            let file = w.get_ref().try_clone()?;
+            self.syncing = Some(std::thread::spawn(move || file.sync_data()));
             self.synced = self.written;
         }
         Ok(n)
@@ -125,8 +189,12 @@ impl Seek for AtomicFile {
 
 impl Drop for AtomicFile {
     fn drop(&mut self) {
-        if self.file.take().is_some() {
-            let _ = std::fs::remove_file(&self.tmp);
+        let _ = join(self.syncing.take());
+        let _ = join(self.removing.take());
+        if self.file.take().is_some()
+            && let Some(tmp) = &self.tmp
+        {
+            let _ = std::fs::remove_file(tmp);
         }
     }
 }
@@ -153,6 +221,8 @@ pub fn check_writable(path: &Path, dir: bool) -> Result<()> {
     match std::fs::metadata(path) {
         Ok(m) if m.is_dir() && !dir => return Err(fail("is a directory".into())),
         Ok(m) if !m.is_dir() && dir => return Err(fail("exists and is not a directory".into())),
+        // A device or a named pipe is written directly ([`AtomicFile`]): opening it tells.
+        Ok(m) if !m.is_file() => return Ok(()),
         _ => {}
     }
     if !dir && path.file_name().is_none() {
@@ -232,15 +302,19 @@ mod tests {
     }
 
     /// A streamed file appears only at its commit, with every byte (also those rewritten after
-    /// a seek, as the MCAP writer does), and periodic syncs change nothing in it.
+    /// a seek, as the MCAP writer does), and the background syncs change nothing in it.
     #[test]
     fn an_atomic_file_appears_whole_at_its_commit() {
         let d = scratch_dir("commit");
         let path = d.join("out.bin");
         std::fs::write(&path, b"old").unwrap();
         let mut f = AtomicFile::create(&path).unwrap().sync_every(1000);
-        let data: Vec<u8> = (0..10_000u32).map(|i| (i % 251) as u8).collect();
-        f.write_all(&data).unwrap();
+        let data: Vec<u8> = (0..100_000u32).map(|i| (i % 251) as u8).collect();
+        // In pieces, so that several background syncs start (and some are skipped while one
+        // runs) between the writes.
+        for piece in data.chunks(700) {
+            f.write_all(piece).unwrap();
+        }
         f.seek(SeekFrom::Start(2)).unwrap();
         f.write_all(b"XY").unwrap();
         f.seek(SeekFrom::End(0)).unwrap();
@@ -268,8 +342,9 @@ mod tests {
         let d = scratch_dir("drop");
         let path = d.join("out.bin");
         std::fs::write(&path, b"old").unwrap();
-        let mut f = AtomicFile::create(&path).unwrap();
+        let mut f = AtomicFile::create(&path).unwrap().sync_every(1000);
         f.write_all(&[7; 100_000]).unwrap();
+        f.write_all(&[8; 100_000]).unwrap();
         assert_eq!(
             entries(&d).len(),
             2,
@@ -280,6 +355,61 @@ mod tests {
         assert_eq!(std::fs::read(&path).unwrap(), b"old");
         let err = AtomicFile::create(&d.join("missing").join("x")).unwrap_err();
         assert!(err.to_string().contains("missing"), "{err}");
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    /// With `remove_target` the old file is gone from the start (renamed aside, deleted in the
+    /// background); the commit puts the new one in its place, and without a commit nothing is
+    /// left at all.
+    #[test]
+    fn remove_target_clears_the_path_at_once() {
+        let d = scratch_dir("remove");
+        let path = d.join("out.bin");
+        std::fs::write(&path, vec![1u8; 1 << 20]).unwrap();
+        let mut f = AtomicFile::create(&path).unwrap().remove_target().unwrap();
+        assert!(!path.exists(), "the old file is no longer at the path");
+        f.write_all(b"new").unwrap();
+        f.commit().unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"new");
+        assert_eq!(entries(&d), ["out.bin"], "nothing beside it");
+        let mut f = AtomicFile::create(&path).unwrap().remove_target().unwrap();
+        f.write_all(b"newer").unwrap();
+        drop(f);
+        assert!(entries(&d).is_empty(), "{:?}", entries(&d));
+        // Nothing at the path: nothing to remove.
+        let f = AtomicFile::create(&path).unwrap().remove_target().unwrap();
+        f.commit().unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"");
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    /// A named pipe at the path is written through, not replaced by a regular file.
+    #[cfg(unix)]
+    #[test]
+    fn a_special_file_is_written_directly() {
+        use std::os::unix::fs::FileTypeExt;
+        let d = scratch_dir("fifo");
+        let pipe = d.join("pipe");
+        let made = std::process::Command::new("mkfifo").arg(&pipe).status();
+        assert!(made.is_ok_and(|s| s.success()), "mkfifo runs");
+        assert!(check_writable(&pipe, false).is_ok());
+        let reader = {
+            let pipe = pipe.clone();
+            std::thread::spawn(move || std::fs::read(pipe).unwrap())
+        };
+        let mut f = AtomicFile::create(&pipe)
+            .unwrap()
+            .sync_every(10)
+            .remove_target()
+            .unwrap();
+        for _ in 0..100 {
+            f.write_all(b"through the pipe ").unwrap();
+        }
+        f.commit().unwrap();
+        assert_eq!(reader.join().unwrap(), b"through the pipe ".repeat(100));
+        let kind = std::fs::symlink_metadata(&pipe).unwrap().file_type();
+        assert!(kind.is_fifo(), "still a pipe");
+        assert_eq!(entries(&d), ["pipe"]);
         std::fs::remove_dir_all(&d).unwrap();
     }
 }

@@ -250,93 +250,114 @@ pub fn simulate_logged_until(
     let mut max_pen: f64 = 0.0;
     let obj = hand.object;
     let mut interrupted = false;
-    for k in 0..steps {
-        let t0 = Instant::now();
-        sys.prepare(&st, &mut sc);
-        for g in sc.geometry().0 {
-            max_pen = max_pen.max(-g.disp.z);
+    // The loop, in a closure so that an error in it still ends the logging thread below.
+    let mut looped = || -> Result<()> {
+        for k in 0..steps {
+            let t0 = Instant::now();
+            sys.prepare(&st, &mut sc);
+            for g in sc.geometry().0 {
+                max_pen = max_pen.max(-g.disp.z);
+            }
+            let contact_points: Vec<Vector3<f64>> = sc.geometry().0.iter().map(|g| g.p_k).collect();
+            let (ref_states, ref_acc) = reference.at(k)?;
+            let sol = ctl
+                .step_towards(&sys, &st, sc.geometry().1, ref_states, ref_acc)
+                .map_err(|e| match e {
+                    TendonError::Infeasible(m) => {
+                        TendonError::Infeasible(format!("at t = {:.4} s: {m}", k as f64 * dt))
+                    }
+                    other => other,
+                })?;
+            let el = t0.elapsed().as_secs_f64() * 1e6;
+            solve_total += el;
+            solve_max = solve_max.max(el);
+            if sol.fbar.iter().any(|v| !v.is_finite()) {
+                return Err(TendonError::Solver(format!(
+                    "non-finite tensions at t = {:.4} s",
+                    k as f64 * dt
+                )));
+            }
+            let tensions = sol.tensions.clone();
+            let commanded = sol.fbar[..sys.s].to_vec();
+            let (status, iterations, cost, msc) =
+                (sol.status.name(), sol.iterations, sol.cost, sol.max_sigma);
+            for (j, &t) in tensions.iter().enumerate() {
+                st.rest[j] = sc.tendon_lengths()[j] - t / k_t;
+            }
+            sc.acc.clear();
+            sys.step_prepared(&mut st, &mut sc, h);
+            for _ in 1..sub {
+                sys.step(&mut st, &mut sc, h);
+            }
+            let n = sc.acc.steps as f64;
+            let forces: Vec<f64> = sc.acc.components.iter().map(|v| v / n).collect();
+            // Table I (σ₁ max force, σ₂ min normal, σ₃ friction cone) of every connection, one
+            // contact of the optimizer's layout each.
+            let sigma = ctl
+                .layout()
+                .contacts
+                .iter()
+                .map(|spec| {
+                    let t = table_one(spec, &forces);
+                    let absent = f64::NEG_INFINITY;
+                    [
+                        t.max_force.unwrap_or(absent),
+                        t.min_normal,
+                        t.friction_cone.unwrap_or(absent),
+                    ]
+                })
+                .collect();
+            let ob = &st.bodies[obj];
+            if !ob.position().iter().all(|v| v.is_finite()) {
+                return Err(TendonError::Solver(format!(
+                    "the simulation diverged at t = {:.4} s",
+                    (k + 1) as f64 * dt
+                )));
+            }
+            let t = (k + 1) as f64 * dt;
+            let rpos = reference_path[k + 1];
+            let frame = Frame {
+                t,
+                poses: st.bodies.iter().map(|b| b.pose).collect(),
+            };
+            let rec = StepRecord {
+                t,
+                reference: rpos,
+                position: ob.position(),
+                orientation: ob.pose.rotation,
+                velocity: ob.v,
+                angular_velocity: ob.w,
+                tensions,
+                actual_tensions: sc.acc.tensions.iter().map(|v| v / n).collect(),
+                commanded,
+                forces,
+                sigma,
+                world_force: sc.acc.force.iter().map(|v| v / n).collect(),
+                world_moment: sc.acc.moment.iter().map(|v| v / n).collect(),
+                status,
+                iterations,
+                cost,
+                max_sigma_commanded: msc,
+                contact_points,
+            };
+            keep(k + 1, frame, Some(rec), &mut log)?;
+            progress(k + 1, steps);
+            if stop.load(Ordering::Relaxed) && k + 1 < steps {
+                interrupted = true;
+                break;
+            }
         }
-        let contact_points: Vec<Vector3<f64>> = sc.geometry().0.iter().map(|g| g.p_k).collect();
-        let (ref_states, ref_acc) = reference.at(k)?;
-        let sol = ctl.step_towards(&sys, &st, sc.geometry().1, ref_states, ref_acc)?;
-        let el = t0.elapsed().as_secs_f64() * 1e6;
-        solve_total += el;
-        solve_max = solve_max.max(el);
-        if sol.fbar.iter().any(|v| !v.is_finite()) {
-            return Err(TendonError::Solver(format!(
-                "non-finite tensions at t = {:.4} s",
-                k as f64 * dt
-            )));
+        Ok(())
+    };
+    let looped = looped();
+    if let Err(e) = looped {
+        // The logging thread is told the run is over and joined, so that it has removed its
+        // temporary file before the error goes up (and the process perhaps exits).
+        if let Some((tx, handle)) = log.take() {
+            drop(tx);
+            let _ = join_logger(handle);
         }
-        let tensions = sol.tensions.clone();
-        let commanded = sol.fbar[..sys.s].to_vec();
-        let (status, iterations, cost, msc) =
-            (sol.status.name(), sol.iterations, sol.cost, sol.max_sigma);
-        for (j, &t) in tensions.iter().enumerate() {
-            st.rest[j] = sc.tendon_lengths()[j] - t / k_t;
-        }
-        sc.acc.clear();
-        sys.step_prepared(&mut st, &mut sc, h);
-        for _ in 1..sub {
-            sys.step(&mut st, &mut sc, h);
-        }
-        let n = sc.acc.steps as f64;
-        let forces: Vec<f64> = sc.acc.components.iter().map(|v| v / n).collect();
-        // Table I (σ₁ max force, σ₂ min normal, σ₃ friction cone) of every connection, one
-        // contact of the optimizer's layout each.
-        let sigma = ctl
-            .layout()
-            .contacts
-            .iter()
-            .map(|spec| {
-                let t = table_one(spec, &forces);
-                let absent = f64::NEG_INFINITY;
-                [
-                    t.max_force.unwrap_or(absent),
-                    t.min_normal,
-                    t.friction_cone.unwrap_or(absent),
-                ]
-            })
-            .collect();
-        let ob = &st.bodies[obj];
-        if !ob.position().iter().all(|v| v.is_finite()) {
-            return Err(TendonError::Solver(format!(
-                "the simulation diverged at t = {:.4} s",
-                (k + 1) as f64 * dt
-            )));
-        }
-        let t = (k + 1) as f64 * dt;
-        let rpos = reference_path[k + 1];
-        let frame = Frame {
-            t,
-            poses: st.bodies.iter().map(|b| b.pose).collect(),
-        };
-        let rec = StepRecord {
-            t,
-            reference: rpos,
-            position: ob.position(),
-            orientation: ob.pose.rotation,
-            velocity: ob.v,
-            angular_velocity: ob.w,
-            tensions,
-            actual_tensions: sc.acc.tensions.iter().map(|v| v / n).collect(),
-            commanded,
-            forces,
-            sigma,
-            world_force: sc.acc.force.iter().map(|v| v / n).collect(),
-            world_moment: sc.acc.moment.iter().map(|v| v / n).collect(),
-            status,
-            iterations,
-            cost,
-            max_sigma_commanded: msc,
-            contact_points,
-        };
-        keep(k + 1, frame, Some(rec), &mut log)?;
-        progress(k + 1, steps);
-        if stop.load(Ordering::Relaxed) && k + 1 < steps {
-            interrupted = true;
-            break;
-        }
+        return Err(e);
     }
     sys.prepare(&st, &mut sc);
     for g in sc.geometry().0 {

@@ -60,8 +60,9 @@ pub struct Args {
     #[arg(long, default_value_t = 3.0)]
     pub duration: f64,
     /// Output MCAP file, streamed while the run goes on under a temporary name beside it and
-    /// named at the end (whole or not at all). Without it (and without --live) nothing is
-    /// logged: the run gives its summary and plots only.
+    /// named at the end (whole or not at all; a file already there is removed when the run
+    /// starts). Without it (and without --live) nothing is logged: the run gives its summary
+    /// and plots only.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Serve the run over the Foxglove WebSocket protocol at ADDR (host:port; 127.0.0.1:8765
@@ -150,7 +151,7 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
     let live_addr = args.live.as_deref().map(live_addr).transpose()?;
     // From here on, Ctrl-C stops the run at its next step and the files are still finished.
     let unfinished = match &args.out {
-        Some(out) => vec![tendon_core::io::AtomicFile::temporary_path(out)?],
+        Some(out) => tendon_core::io::AtomicFile::scratch_paths(out)?.to_vec(),
         None => Vec::new(),
     };
     let stop = interrupt::watch(unfinished)?;

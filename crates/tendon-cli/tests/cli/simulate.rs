@@ -1,7 +1,7 @@
 //! `tendon simulate` end to end on 0.05 s of the default hand (fast in the debug build): the MCAP
 //! file, the plots, the JSON summary, a hand file, and bad input.
 
-use crate::common::{json, refused, scratch, text};
+use crate::common::{json, refusal, refused, scratch, text};
 
 #[test]
 fn short_run_writes_log_plots_and_summary() {
@@ -237,7 +237,7 @@ fn ctrl_c_stops_a_run_with_out_and_finishes_its_log() {
 }
 
 /// A second Ctrl-C exits at once (130) and leaves no file: neither the log nor its temporary
-/// file, which the logging thread had been streaming. The run is live so that the first Ctrl-C
+/// file, which the logging thread had been streaming, nor the earlier run's file. The run is live so that the first Ctrl-C
 /// is followed by the server's 200 ms farewell, in which the second one lands.
 #[test]
 fn a_second_ctrl_c_exits_at_once_and_leaves_no_file() {
@@ -246,6 +246,8 @@ fn a_second_ctrl_c_exits_at_once_and_leaves_no_file() {
     use std::time::{Duration, Instant};
     let dir = scratch("simulate-sigint-twice");
     let out = dir.join("run.mcap");
+    // A file from an earlier run, removed when the log starts.
+    std::fs::write(&out, vec![0u8; 1 << 20]).unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_tendon"))
         .args(["simulate", "--live", "127.0.0.1:0", "--duration", "30"])
         .args(["--out", &out.display().to_string(), "--quiet"])
@@ -288,4 +290,44 @@ fn a_second_ctrl_c_exits_at_once_and_leaves_no_file() {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     assert!(left.is_empty(), "nothing left behind: {left:?}");
+}
+
+/// A run that fails in the loop (a trajectory too fast for the grasp: the fingers lose the
+/// object and Ḡ K̄ Ḡᵀ turns singular between 50 and 100 steps) exits 2 with one line that says
+/// when, and leaves no file: not the log, not its temporary file, not the file that was at
+/// `--out` before (removed when the log started; README).
+#[test]
+fn a_run_that_fails_midway_leaves_no_file() {
+    let dir = scratch("simulate-fails");
+    let hand = dir.join("fast.toml");
+    let default = include_str!("../../../tendon-sim/src/hand.toml");
+    let fast = default
+        .replace("semi_x = 0.004", "semi_x = 0.02")
+        .replace("period = 3.0", "period = 0.2");
+    assert_ne!(fast, default, "the bundled hand still has these keys");
+    std::fs::write(&hand, fast).unwrap();
+    let out = dir.join("run.mcap");
+    std::fs::write(&out, b"an earlier run").unwrap();
+    let args = [
+        "simulate",
+        "--hand",
+        &hand.display().to_string(),
+        "--duration",
+        "0.2",
+        "--out",
+        &out.display().to_string(),
+        "--quiet",
+    ]
+    .map(String::from);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let err = refusal(&args, None);
+    assert!(
+        err.contains("at t = 0.0") && err.contains("singular"),
+        "{err}"
+    );
+    let left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(left, ["fast.toml"], "nothing but the hand file");
 }

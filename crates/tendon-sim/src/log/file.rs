@@ -17,8 +17,9 @@ pub enum McapTarget {
     /// Into memory, handed back as bytes.
     Bytes,
     /// Streamed by the logging thread into a temporary file beside this path while the run goes
-    /// on, handed back uncommitted ([`McapOutput::File`]): the caller commits it when the rest
-    /// of its work has succeeded.
+    /// on (a file already at the path is removed when the log starts:
+    /// [`AtomicFile::remove_target`]), handed back uncommitted ([`McapOutput::File`]): the caller
+    /// commits it when the rest of its work has succeeded.
     File(PathBuf),
 }
 
@@ -128,7 +129,11 @@ impl McapSink {
             .compression_threads(0)
             .create(match target {
                 McapTarget::Bytes => Out::Bytes(Cursor::new(Vec::new())),
-                McapTarget::File(p) => Out::File(AtomicFile::create(p)?.sync_every(SYNC_EVERY)),
+                McapTarget::File(p) => Out::File(
+                    AtomicFile::create(p)?
+                        .sync_every(SYNC_EVERY)
+                        .remove_target()?,
+                ),
             })
             .map_err(mcap_err)?;
         let toml_text = match &opts.hand_toml {
