@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""Whole-process figures of `tendon simulate`, several builds side by side.
+
+Runs `BINARY simulate --duration D --json --quiet [--out FILE]` as fresh processes, the builds
+alternating run by run (so that a drift in the machine's speed hits them alike), and prints per
+build: the process wall time (as the caller waits for it: start, setup, loop, log, exit), the
+real-time factor of the best run, the process wall over the loop's wall (`loop_wall_s` of the
+summary) and the summary's `real_time_factor` over D / process wall (1 when the summary tells the
+truth about the whole process).
+
+    python3 benches/process_wall.py target/release/tendon OTHER/tendon --runs 15
+
+Every run writes over the same output file, as a user's rerun does. Standard library only.
+"""
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+
+def run(binary, duration, out):
+    """One fresh process: (process wall s, its JSON summary)."""
+    cmd = [binary, "simulate", "--duration", str(duration), "--json", "--quiet"]
+    if out is not None:
+        cmd += ["--out", str(out)]
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        sys.exit(f"{' '.join(cmd)}: exit {p.returncode}: {p.stderr.strip()}")
+    return wall, json.loads(p.stdout)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("binaries", nargs="+", help="tendon binaries to compare")
+    ap.add_argument("--runs", type=int, default=15, help="fresh processes per build")
+    ap.add_argument("--duration", type=float, default=3.0, help="simulated seconds")
+    ap.add_argument("--no-out", action="store_true", help="run without --out (nothing logged)")
+    ap.add_argument("--dir", type=Path, help="where the output files go (default: a temporary directory)")
+    a = ap.parse_args()
+    tmp = None if a.dir else tempfile.TemporaryDirectory()
+    where = a.dir or Path(tmp.name)
+    outs = {b: None if a.no_out else where / f"run{i}.mcap" for i, b in enumerate(a.binaries)}
+    runs = {b: [] for b in a.binaries}
+    for b in a.binaries:  # one warm-up run each (page cache, the output file exists)
+        run(b, a.duration, outs[b])
+    for _ in range(a.runs):
+        for b in a.binaries:
+            runs[b].append(run(b, a.duration, outs[b]))
+    print(f"{a.runs} alternating runs of `simulate --duration {a.duration}"
+          f"{'' if a.no_out else ' --out FILE'}` per build")
+    for b in a.binaries:
+        walls = [w for w, _ in runs[b]]
+        over_loop = [w / s["loop_wall_s"] for w, s in runs[b]]
+        honest = [s["real_time_factor"] / (a.duration / w) for w, s in runs[b]]
+        print(f"{b}\n  process wall: median {1e3 * statistics.median(walls):.1f} ms, "
+              f"min {1e3 * min(walls):.1f} ms (real-time factor {a.duration / min(walls):.1f})\n"
+              f"  process / loop wall: median {statistics.median(over_loop):.3f} "
+              f"({min(over_loop):.3f}-{max(over_loop):.3f})\n"
+              f"  summary real_time_factor / (duration / process wall): median "
+              f"{statistics.median(honest):.3f} ({min(honest):.3f}-{max(honest):.3f})")
+    if len(a.binaries) > 1:
+        base = statistics.median([w for w, _ in runs[a.binaries[-1]]])
+        for b in a.binaries[:-1]:
+            m = statistics.median([w for w, _ in runs[b]])
+            print(f"median process wall {b} / {a.binaries[-1]}: {m / base:.2f}")
+
+
+if __name__ == "__main__":
+    main()
