@@ -145,7 +145,7 @@ fn bad_input_exits_2_with_one_line() {
 fn interrupt_run(name: &str, args: &[&str], ready: impl FnOnce(&mut dyn std::io::BufRead)) {
     use std::io::{BufReader, Read};
     use std::process::{Command, Stdio};
-    use std::time::{Duration, Instant};
+
     let dir = scratch(name);
     let out = dir.join("run.mcap");
     let mut child = Command::new(env!("CARGO_BIN_EXE_tendon"))
@@ -159,22 +159,8 @@ fn interrupt_run(name: &str, args: &[&str], ready: impl FnOnce(&mut dyn std::io:
         .expect("starts tendon");
     let mut stderr = BufReader::new(child.stderr.take().expect("piped"));
     ready(&mut stderr);
-    let kill = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .expect("runs kill");
-    assert!(kill.success());
-    let sent = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().expect("waits") {
-            break s;
-        }
-        if sent.elapsed() > Duration::from_secs(15) {
-            let _ = child.kill();
-            panic!("tendon simulate {args:?} still runs 15 s after SIGINT");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    };
+    sigint(&child);
+    let status = exit_within_15_s(&mut child);
     let mut rest = String::new();
     stderr.read_to_string(&mut rest).unwrap();
     let mut stdout = String::new();
@@ -243,7 +229,7 @@ fn ctrl_c_stops_a_run_with_out_and_finishes_its_log() {
 fn a_second_ctrl_c_exits_at_once_and_leaves_no_file() {
     use std::io::{BufRead, BufReader, Read};
     use std::process::{Command, Stdio};
-    use std::time::{Duration, Instant};
+    use std::time::Duration;
     let dir = scratch("simulate-sigint-twice");
     let out = dir.join("run.mcap");
     // A file from an earlier run, removed when the log starts.
@@ -260,35 +246,15 @@ fn a_second_ctrl_c_exits_at_once_and_leaves_no_file() {
     stderr.read_line(&mut line).unwrap();
     assert!(line.contains("serving the run at"), "{line}");
     std::thread::sleep(Duration::from_millis(500));
-    let interrupt = || {
-        let kill = Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
-            .status()
-            .expect("runs kill");
-        assert!(kill.success());
-    };
-    interrupt();
+    sigint(&child);
     std::thread::sleep(Duration::from_millis(50));
-    interrupt();
-    let sent = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().expect("waits") {
-            break s;
-        }
-        if sent.elapsed() > Duration::from_secs(15) {
-            let _ = child.kill();
-            panic!("tendon simulate still runs 15 s after two SIGINTs");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    };
+    sigint(&child);
+    let status = exit_within_15_s(&mut child);
     let mut rest = String::new();
     stderr.read_to_string(&mut rest).unwrap();
     assert_eq!(status.code(), Some(130), "{rest}");
     assert!(rest.contains("interrupted twice"), "{rest}");
-    let left: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
+    let left = entries(&dir);
     assert!(left.is_empty(), "nothing left behind: {left:?}");
 }
 
@@ -325,9 +291,39 @@ fn a_run_that_fails_midway_leaves_no_file() {
         err.contains("at t = 0.0") && err.contains("singular"),
         "{err}"
     );
-    let left: Vec<String> = std::fs::read_dir(&dir)
+    assert_eq!(entries(&dir), ["fast.toml"], "nothing but the hand file");
+}
+
+/// Sends SIGINT (Ctrl-C) to `child`.
+fn sigint(child: &std::process::Child) {
+    let kill = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("runs kill");
+    assert!(kill.success());
+}
+
+/// Waits for `child` to exit; kills it and fails the test after 15 s.
+fn exit_within_15_s(child: &mut std::process::Child) -> std::process::ExitStatus {
+    let sent = std::time::Instant::now();
+    loop {
+        if let Some(s) = child.try_wait().expect("waits") {
+            return s;
+        }
+        if sent.elapsed() > std::time::Duration::from_secs(15) {
+            let _ = child.kill();
+            panic!("tendon simulate still runs 15 s after SIGINT");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+/// The names in `dir`, sorted.
+fn entries(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
-    assert_eq!(left, ["fast.toml"], "nothing but the hand file");
+    v.sort();
+    v
 }
