@@ -23,9 +23,9 @@ import time
 from pathlib import Path
 
 
-def run(binary, duration, out):
+def run(binary, duration, out, extra=()):
     """One fresh process: (process wall s, its JSON summary)."""
-    cmd = [binary, "simulate", "--duration", str(duration), "--json", "--quiet"]
+    cmd = [binary, "simulate", "--duration", str(duration), "--json", "--quiet", *extra]
     if out is not None:
         cmd += ["--out", str(out)]
     t0 = time.perf_counter()
@@ -43,18 +43,20 @@ def main():
     ap.add_argument("--duration", type=float, default=3.0, help="simulated seconds")
     ap.add_argument("--no-out", action="store_true", help="run without --out (nothing logged)")
     ap.add_argument("--dir", type=Path, help="where the output files go (default: a temporary directory)")
+    ap.add_argument("--extra", default="", help="more arguments for simulate, e.g. '--compression none'")
     a = ap.parse_args()
     tmp = None if a.dir else tempfile.TemporaryDirectory()
     where = a.dir or Path(tmp.name)
     outs = {b: None if a.no_out else where / f"run{i}.mcap" for i, b in enumerate(a.binaries)}
     runs = {b: [] for b in a.binaries}
+    extra = a.extra.split()
     for b in a.binaries:  # one warm-up run each (page cache, the output file exists)
-        run(b, a.duration, outs[b])
+        run(b, a.duration, outs[b], extra)
     for _ in range(a.runs):
         for b in a.binaries:
-            runs[b].append(run(b, a.duration, outs[b]))
+            runs[b].append(run(b, a.duration, outs[b], extra))
     print(f"{a.runs} alternating runs of `simulate --duration {a.duration}"
-          f"{'' if a.no_out else ' --out FILE'}` per build")
+          f"{'' if a.no_out else ' --out FILE'}{' ' + a.extra if a.extra else ''}` per build")
     for b in a.binaries:
         walls = [w for w, _ in runs[b]]
         over_loop = [w / s["loop_wall_s"] for w, s in runs[b]]
