@@ -109,3 +109,13 @@ def test_precision_is_chosen_and_checked(tmp_path):
     with pytest.raises(ValueError, match="precision"):
         tendon.simulate_hand(duration=0.01, out=str(bad), precision="half")
     assert not bad.exists()
+
+
+def test_out_replaces_an_earlier_file_and_leaves_nothing_beside_it(tmp_path):
+    """A file already at ``out`` gives way to the new log; no temporary file stays."""
+    out = tmp_path / "run.mcap"
+    out.write_bytes(b"an earlier run" * 1000)
+    tendon.simulate_hand(duration=0.01, out=str(out))
+    data = out.read_bytes()
+    assert data.startswith(b"\x89MCAP0\r\n") and data.endswith(b"\x89MCAP0\r\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.mcap"]

@@ -15,7 +15,8 @@ use tendon_sim::{
 ///     hand_toml: the description as TOML text (instead of a path).
 ///     duration: simulated time in seconds (default 3).
 ///     out: if given, the MCAP log is written there (atomically; the path is checked before
-///         the run), encoded on a second thread while the simulation runs.
+///         the run; a file already there is removed when the run starts), encoded and
+///         streamed to disk on a second thread while the simulation runs.
 ///     viz_every: write /tf, /scene and the object poses every this many control steps.
 ///     compression: chunk compression of the log: "lz4" (default; fast enough that the
 ///         logging thread keeps up with the simulation), "zstd" (smaller files, slower) or

@@ -279,7 +279,8 @@ def simulate_hand(
 ) -> Dict[str, Any]:
     """Simulate the three-finger hand; numpy arrays of time, object pose, reference, tensions,
     contact forces and Table I values, plus the JSON summary (see the Rust docs). With ``out``
-    the MCAP log is written there (path checked before the run), its chunks compressed with
+    the MCAP log is written there (path checked before the run; streamed under a temporary name
+    and named at the end; a file already there is removed when the run starts), its chunks compressed with
     ``compression``: "lz4" (default, fast), "zstd" (smaller, slower) or "none"
     (ValueError otherwise); the numbers of its own JSON topics in ``precision`` "single"
     (default, the nearest 32-bit float) or "double". The returned arrays are 64-bit."""
