@@ -76,7 +76,52 @@ pub struct Logging {
 const LOG_QUEUE: usize = 64;
 
 type LogItem = (usize, Frame, Option<StepRecord>);
-type LogThread = std::thread::JoinHandle<Result<(LogOutput, Vec<StepRecord>, Vec<Frame>)>>;
+/// What the logging thread hands back: the log and the records and frames it was given.
+type Logged = (LogOutput, Vec<StepRecord>, Vec<Frame>);
+
+/// The logging thread and the queue to it. Dropped unfinished (an error on the way), it closes
+/// the queue and waits for the thread, so that the thread has removed its temporary file before
+/// the error goes up (and the process perhaps exits).
+struct LogThread {
+    tx: Option<SyncSender<LogItem>>,
+    handle: Option<std::thread::JoinHandle<Result<Logged>>>,
+}
+
+impl LogThread {
+    /// Hands one step to the thread; a closed queue means it failed: its error comes back.
+    fn send(&mut self, item: LogItem) -> Result<()> {
+        let tx = self.tx.as_ref().expect("open until finish");
+        if tx.send(item).is_err() {
+            self.tx = None;
+            self.join()?;
+            return Err(TendonError::Solver("the logging thread stopped".into()));
+        }
+        Ok(())
+    }
+
+    /// Closes the queue and waits for the thread's result.
+    fn finish(mut self) -> Result<Logged> {
+        self.tx = None;
+        self.join()
+    }
+
+    fn join(&mut self) -> Result<Logged> {
+        self.handle
+            .take()
+            .expect("joined once")
+            .join()
+            .map_err(|_| TendonError::Solver("the logging thread panicked".into()))?
+    }
+}
+
+impl Drop for LogThread {
+    fn drop(&mut self) {
+        self.tx = None;
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+}
 
 fn spawn_logger(
     hand: &Hand,
@@ -85,7 +130,7 @@ fn spawn_logger(
     logging: Logging,
     steps: usize,
     stop: &Arc<AtomicBool>,
-) -> Result<(SyncSender<LogItem>, LogThread)> {
+) -> Result<LogThread> {
     let (tx, rx) = sync_channel::<LogItem>(LOG_QUEUE);
     let (hand, offsets, path) = (hand.clone(), offsets.to_vec(), reference_path.to_vec());
     let stop = stop.clone();
@@ -114,13 +159,10 @@ fn spawn_logger(
             Ok((log.finish()?, records, frames))
         })
         .map_err(|e| TendonError::Solver(format!("cannot start the logging thread: {e}")))?;
-    Ok((tx, handle))
-}
-
-fn join_logger(handle: LogThread) -> Result<(LogOutput, Vec<StepRecord>, Vec<Frame>)> {
-    handle
-        .join()
-        .map_err(|_| TendonError::Solver("the logging thread panicked".into()))?
+    Ok(LogThread {
+        tx: Some(tx),
+        handle: Some(handle),
+    })
 }
 
 /// [`simulate_with_progress`], logging while it runs: the frames and records go through a
@@ -213,27 +255,20 @@ pub fn simulate_logged_until(
     };
     let mut records = Vec::with_capacity(if log.is_some() { 0 } else { steps });
     let mut frames = Vec::with_capacity(if log.is_some() { 0 } else { steps + 1 });
-    // Hands a frame to the logging thread, or keeps it; a closed queue means the logger
-    // failed: its error is reported at the join.
+    // Hands a frame to the logging thread, or keeps it.
     let mut keep = |n: usize,
                     frame: Frame,
                     rec: Option<StepRecord>,
-                    log: &mut Option<(SyncSender<LogItem>, LogThread)>|
+                    log: &mut Option<LogThread>|
      -> Result<()> {
         match log {
-            Some((tx, _)) => {
-                if tx.send((n, frame, rec)).is_err() {
-                    let (_, handle) = log.take().expect("present");
-                    join_logger(handle)?;
-                    return Err(TendonError::Solver("the logging thread stopped".into()));
-                }
-            }
+            Some(l) => l.send((n, frame, rec)),
             None => {
                 frames.push(frame);
                 records.extend(rec);
+                Ok(())
             }
         }
-        Ok(())
     };
     keep(
         0,
@@ -250,114 +285,100 @@ pub fn simulate_logged_until(
     let mut max_pen: f64 = 0.0;
     let obj = hand.object;
     let mut interrupted = false;
-    // The loop, in a closure so that an error in it still ends the logging thread below.
-    let mut looped = || -> Result<()> {
-        for k in 0..steps {
-            let t0 = Instant::now();
-            sys.prepare(&st, &mut sc);
-            for g in sc.geometry().0 {
-                max_pen = max_pen.max(-g.disp.z);
-            }
-            let contact_points: Vec<Vector3<f64>> = sc.geometry().0.iter().map(|g| g.p_k).collect();
-            let (ref_states, ref_acc) = reference.at(k)?;
-            let sol = ctl
-                .step_towards(&sys, &st, sc.geometry().1, ref_states, ref_acc)
-                .map_err(|e| match e {
-                    TendonError::Infeasible(m) => {
-                        TendonError::Infeasible(format!("at t = {:.4} s: {m}", k as f64 * dt))
-                    }
-                    other => other,
-                })?;
-            let el = t0.elapsed().as_secs_f64() * 1e6;
-            solve_total += el;
-            solve_max = solve_max.max(el);
-            if sol.fbar.iter().any(|v| !v.is_finite()) {
-                return Err(TendonError::Solver(format!(
-                    "non-finite tensions at t = {:.4} s",
-                    k as f64 * dt
-                )));
-            }
-            let tensions = sol.tensions.clone();
-            let commanded = sol.fbar[..sys.s].to_vec();
-            let (status, iterations, cost, msc) =
-                (sol.status.name(), sol.iterations, sol.cost, sol.max_sigma);
-            for (j, &t) in tensions.iter().enumerate() {
-                st.rest[j] = sc.tendon_lengths()[j] - t / k_t;
-            }
-            sc.acc.clear();
-            sys.step_prepared(&mut st, &mut sc, h);
-            for _ in 1..sub {
-                sys.step(&mut st, &mut sc, h);
-            }
-            let n = sc.acc.steps as f64;
-            let forces: Vec<f64> = sc.acc.components.iter().map(|v| v / n).collect();
-            // Table I (σ₁ max force, σ₂ min normal, σ₃ friction cone) of every connection, one
-            // contact of the optimizer's layout each.
-            let sigma = ctl
-                .layout()
-                .contacts
-                .iter()
-                .map(|spec| {
-                    let t = table_one(spec, &forces);
-                    let absent = f64::NEG_INFINITY;
-                    [
-                        t.max_force.unwrap_or(absent),
-                        t.min_normal,
-                        t.friction_cone.unwrap_or(absent),
-                    ]
-                })
-                .collect();
-            let ob = &st.bodies[obj];
-            if !ob.position().iter().all(|v| v.is_finite()) {
-                return Err(TendonError::Solver(format!(
-                    "the simulation diverged at t = {:.4} s",
-                    (k + 1) as f64 * dt
-                )));
-            }
-            let t = (k + 1) as f64 * dt;
-            let rpos = reference_path[k + 1];
-            let frame = Frame {
-                t,
-                poses: st.bodies.iter().map(|b| b.pose).collect(),
-            };
-            let rec = StepRecord {
-                t,
-                reference: rpos,
-                position: ob.position(),
-                orientation: ob.pose.rotation,
-                velocity: ob.v,
-                angular_velocity: ob.w,
-                tensions,
-                actual_tensions: sc.acc.tensions.iter().map(|v| v / n).collect(),
-                commanded,
-                forces,
-                sigma,
-                world_force: sc.acc.force.iter().map(|v| v / n).collect(),
-                world_moment: sc.acc.moment.iter().map(|v| v / n).collect(),
-                status,
-                iterations,
-                cost,
-                max_sigma_commanded: msc,
-                contact_points,
-            };
-            keep(k + 1, frame, Some(rec), &mut log)?;
-            progress(k + 1, steps);
-            if stop.load(Ordering::Relaxed) && k + 1 < steps {
-                interrupted = true;
-                break;
-            }
+    for k in 0..steps {
+        let t0 = Instant::now();
+        sys.prepare(&st, &mut sc);
+        for g in sc.geometry().0 {
+            max_pen = max_pen.max(-g.disp.z);
         }
-        Ok(())
-    };
-    let looped = looped();
-    if let Err(e) = looped {
-        // The logging thread is told the run is over and joined, so that it has removed its
-        // temporary file before the error goes up (and the process perhaps exits).
-        if let Some((tx, handle)) = log.take() {
-            drop(tx);
-            let _ = join_logger(handle);
+        let contact_points: Vec<Vector3<f64>> = sc.geometry().0.iter().map(|g| g.p_k).collect();
+        let (ref_states, ref_acc) = reference.at(k)?;
+        let sol = ctl
+            .step_towards(&sys, &st, sc.geometry().1, ref_states, ref_acc)
+            .map_err(|e| match e {
+                TendonError::Infeasible(m) => {
+                    TendonError::Infeasible(format!("at t = {:.4} s: {m}", k as f64 * dt))
+                }
+                other => other,
+            })?;
+        let el = t0.elapsed().as_secs_f64() * 1e6;
+        solve_total += el;
+        solve_max = solve_max.max(el);
+        if sol.fbar.iter().any(|v| !v.is_finite()) {
+            return Err(TendonError::Solver(format!(
+                "non-finite tensions at t = {:.4} s",
+                k as f64 * dt
+            )));
         }
-        return Err(e);
+        let tensions = sol.tensions.clone();
+        let commanded = sol.fbar[..sys.s].to_vec();
+        let (status, iterations, cost, msc) =
+            (sol.status.name(), sol.iterations, sol.cost, sol.max_sigma);
+        for (j, &t) in tensions.iter().enumerate() {
+            st.rest[j] = sc.tendon_lengths()[j] - t / k_t;
+        }
+        sc.acc.clear();
+        sys.step_prepared(&mut st, &mut sc, h);
+        for _ in 1..sub {
+            sys.step(&mut st, &mut sc, h);
+        }
+        let n = sc.acc.steps as f64;
+        let forces: Vec<f64> = sc.acc.components.iter().map(|v| v / n).collect();
+        // Table I (σ₁ max force, σ₂ min normal, σ₃ friction cone) of every connection, one
+        // contact of the optimizer's layout each.
+        let sigma = ctl
+            .layout()
+            .contacts
+            .iter()
+            .map(|spec| {
+                let t = table_one(spec, &forces);
+                let absent = f64::NEG_INFINITY;
+                [
+                    t.max_force.unwrap_or(absent),
+                    t.min_normal,
+                    t.friction_cone.unwrap_or(absent),
+                ]
+            })
+            .collect();
+        let ob = &st.bodies[obj];
+        if !ob.position().iter().all(|v| v.is_finite()) {
+            return Err(TendonError::Solver(format!(
+                "the simulation diverged at t = {:.4} s",
+                (k + 1) as f64 * dt
+            )));
+        }
+        let t = (k + 1) as f64 * dt;
+        let rpos = reference_path[k + 1];
+        let frame = Frame {
+            t,
+            poses: st.bodies.iter().map(|b| b.pose).collect(),
+        };
+        let rec = StepRecord {
+            t,
+            reference: rpos,
+            position: ob.position(),
+            orientation: ob.pose.rotation,
+            velocity: ob.v,
+            angular_velocity: ob.w,
+            tensions,
+            actual_tensions: sc.acc.tensions.iter().map(|v| v / n).collect(),
+            commanded,
+            forces,
+            sigma,
+            world_force: sc.acc.force.iter().map(|v| v / n).collect(),
+            world_moment: sc.acc.moment.iter().map(|v| v / n).collect(),
+            status,
+            iterations,
+            cost,
+            max_sigma_commanded: msc,
+            contact_points,
+        };
+        keep(k + 1, frame, Some(rec), &mut log)?;
+        progress(k + 1, steps);
+        if stop.load(Ordering::Relaxed) && k + 1 < steps {
+            interrupted = true;
+            break;
+        }
     }
     sys.prepare(&st, &mut sc);
     for g in sc.geometry().0 {
@@ -365,9 +386,8 @@ pub fn simulate_logged_until(
     }
     let loop_wall = loop_start.elapsed().as_secs_f64();
     let (mcap, logging_wall) = match log {
-        Some((tx, handle)) => {
-            drop(tx);
-            let (out, r, f) = join_logger(handle)?;
+        Some(l) => {
+            let (out, r, f) = l.finish()?;
             records = r;
             frames = f;
             (out.mcap, out.busy_s)
