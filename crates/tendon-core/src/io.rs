@@ -63,8 +63,7 @@ impl AtomicFile {
     /// Creates the temporary file for `path` (the first of [`AtomicFile::scratch_paths`]), or
     /// opens `path` itself when it exists and is not a regular file.
     pub fn create(path: &Path) -> Result<AtomicFile> {
-        let special = std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir());
-        let (file, tmp) = if special {
+        let (file, tmp) = if std::fs::metadata(path).is_ok_and(|m| is_special(&m)) {
             let f = File::options().write(true).open(path);
             (f.map_err(|e| io_error(path, e))?, None)
         } else {
@@ -107,11 +106,6 @@ impl AtomicFile {
             self.removing = Some(std::thread::spawn(move || std::fs::remove_file(old)));
         }
         Ok(self)
-    }
-
-    /// The target path.
-    pub fn path(&self) -> &Path {
-        &self.path
     }
 
     /// The error of an I/O failure on this file, naming its target path.
@@ -199,6 +193,11 @@ impl Drop for AtomicFile {
     }
 }
 
+/// A device or a named pipe (neither a regular file nor a directory): written directly.
+fn is_special(m: &std::fs::Metadata) -> bool {
+    !m.is_file() && !m.is_dir()
+}
+
 fn io_error(path: &Path, e: std::io::Error) -> TendonError {
     TendonError::Io {
         path: path.display().to_string(),
@@ -221,8 +220,8 @@ pub fn check_writable(path: &Path, dir: bool) -> Result<()> {
     match std::fs::metadata(path) {
         Ok(m) if m.is_dir() && !dir => return Err(fail("is a directory".into())),
         Ok(m) if !m.is_dir() && dir => return Err(fail("exists and is not a directory".into())),
-        // A device or a named pipe is written directly ([`AtomicFile`]): opening it tells.
-        Ok(m) if !m.is_file() => return Ok(()),
+        // Written directly ([`AtomicFile`]): opening it tells.
+        Ok(m) if is_special(&m) => return Ok(()),
         _ => {}
     }
     if !dir && path.file_name().is_none() {

@@ -89,9 +89,10 @@ fn simulate_hand<'py>(
         mcap: Some(McapTarget::File(p.clone())),
         live: None,
     });
-    let (res, mcap) = py
+    // The file's commit (final sync and rename) is I/O too: without the GIL.
+    let res = py
         .detach(|| {
-            sim::simulate_logged(
+            let (res, mcap) = sim::simulate_logged(
                 &model,
                 &SimOptions {
                     duration,
@@ -99,12 +100,13 @@ fn simulate_hand<'py>(
                 },
                 &mut |_, _| {},
                 logging,
-            )
+            )?;
+            if let Some(McapOutput::File(f)) = mcap {
+                f.commit()?;
+            }
+            Ok::<_, tendon_core::error::TendonError>(res)
         })
         .map_err(py_err)?;
-    if let Some(McapOutput::File(f)) = mcap {
-        f.commit().map_err(py_err)?;
-    }
     let r = &res.records;
     let rows = |f: &dyn Fn(&sim::run::StepRecord) -> Vec<f64>| -> Vec<Vec<f64>> {
         r.iter().map(f).collect()

@@ -16,9 +16,9 @@
 
 use super::bodies::{BodyState, rotation_vector, world_inertia};
 use super::dynamics::{State, System};
-use super::reference::Reference;
+use super::reference::{BodyAcc, Reference};
 use super::sparse::{Envelope, SparseGbar};
-use nalgebra::{DVector, Vector3};
+use nalgebra::DVector;
 use tendon_core::error::{Result, TendonError};
 use tendon_core::linalg::rank_tolerance;
 use tendon_core::model::{ConnectionLimits, problem_layout};
@@ -213,7 +213,7 @@ impl Controller {
         st: &State,
         gbar: &SparseGbar,
         states: &[BodyState],
-        acc: &[[Vector3<f64>; 2]],
+        acc: &[BodyAcc],
     ) -> Result<&TensionSolution> {
         let spec = &sys.hand.spec.control;
         let fb = computed_torque(sys, &st.bodies, states, acc, spec.kp, spec.kv);
@@ -240,7 +240,7 @@ pub fn computed_torque(
     sys: &System,
     bodies: &[BodyState],
     reference: &[BodyState],
-    acc: &[[Vector3<f64>; 2]],
+    acc: &[BodyAcc],
     kp: f64,
     kv: f64,
 ) -> DVector<f64> {

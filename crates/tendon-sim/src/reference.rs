@@ -63,7 +63,7 @@ pub struct Reference {
     /// Body states θ^r, θ̇^r at t_k = k dt.
     pub states: Vec<Vec<BodyState>>,
     /// Accelerations θ̈^r (linear, angular) at t_k.
-    pub acc: Vec<Vec<[Vector3<f64>; 2]>>,
+    pub acc: Vec<Vec<BodyAcc>>,
     /// Largest constraint residual met along the way (m or rad).
     pub max_residual: f64,
     /// Largest constraint residual at every step.
@@ -389,7 +389,7 @@ pub fn acceleration(
     k: usize,
     steps: usize,
     dt: f64,
-    out: &mut Vec<[Vector3<f64>; 2]>,
+    out: &mut Vec<BodyAcc>,
 ) {
     let (a, b) = (k.saturating_sub(1), (k + 1).min(steps));
     let span = (b - a) as f64 * dt;
@@ -445,7 +445,7 @@ pub struct Ahead {
     steps: usize,
     dt: f64,
     states: Vec<Vec<BodyState>>,
-    acc: Vec<[Vector3<f64>; 2]>,
+    acc: Vec<BodyAcc>,
     max_residual: f64,
 }
 

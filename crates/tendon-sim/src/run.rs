@@ -15,7 +15,7 @@ use super::dynamics::{State, System};
 use super::hand::Hand;
 use super::log::{Live, LogOptions, LogOutput, Logger, McapOutput, McapTarget};
 pub use super::record::{Frame, SimResult, StepRecord, Summary};
-use super::reference::{Ahead, Reference};
+use super::reference::Ahead;
 use super::trajectory::Ellipse;
 use nalgebra::Vector3;
 use std::sync::Arc;
@@ -221,16 +221,11 @@ pub fn simulate_logged_until(
     let mut sc = sys.scratch();
     // Load the springs first: hold the initial pose (zero reference velocity and acceleration)
     // for `opts.preload` seconds, unlogged, so that t = 0 starts from the loaded grasp.
-    let hold = Reference {
-        dt,
-        states: vec![reference.states(0)?.to_vec()],
-        acc: vec![vec![[Vector3::zeros(); 2]; sys.bodies()]],
-        max_residual: 0.0,
-        residuals: vec![0.0],
-    };
+    let hold = reference.states(0)?.to_vec();
+    let still = vec![[Vector3::zeros(); 2]; sys.bodies()];
     for _ in 0..(opts.preload / dt).round() as usize {
         sys.prepare(&st, &mut sc);
-        let sol = ctl.step(&sys, &st, sc.geometry().1, &hold, 0)?;
+        let sol = ctl.step_towards(&sys, &st, sc.geometry().1, &hold, &still)?;
         for (j, &t) in sol.tensions.iter().enumerate() {
             st.rest[j] = sc.tendon_lengths()[j] - t / k_t;
         }
