@@ -314,8 +314,10 @@ fn add_outer_run<M: MulAdd>(n: usize, a: &mut [f64], run: &[Column], weights: &[
                     }
                 }
             }
+            // The block's six rows, one bounds check for all of them.
+            let rows = &mut a[6 * bp * n + 6 * bq..][..5 * n + 6];
             for (r, br) in block.iter().enumerate() {
-                let row = &mut a[(6 * bp + r) * n + 6 * bq..][..6];
+                let row = &mut rows[r * n..][..6];
                 for (e, &y) in row.iter_mut().zip(br) {
                     *e += y;
                 }
@@ -335,11 +337,14 @@ fn column_lanes<M: MulAdd, const W: usize>(
     c: usize,
     out: &mut [f64],
 ) {
+    assert!(c + W <= stride);
     let (mut s0, mut s1) = ([0.0; W], [0.0; W]);
     for (b, w) in g.body[..g.len].iter().zip(&g.wrench) {
+        // The body's six rows, one bounds check for all of them.
+        let rows = &x[6 * b * stride..][..6 * stride];
         for e in 0..3 {
-            let x0 = &x[(6 * b + 2 * e) * stride + c..][..W];
-            let x1 = &x[(6 * b + 2 * e + 1) * stride + c..][..W];
+            let x0 = &rows[2 * e * stride + c..][..W];
+            let x1 = &rows[(2 * e + 1) * stride + c..][..W];
             for r in 0..W {
                 s0[r] = M::mul_add(w[2 * e], x0[r], s0[r]);
                 s1[r] = M::mul_add(w[2 * e + 1], x1[r], s1[r]);

@@ -23,6 +23,12 @@ pub struct Envelope {
     /// nb × nb, row-major: whether block (I, J), J ≤ I, of the factor L can be nonzero (the
     /// matrix's block pattern and its fill).
     pattern: Vec<bool>,
+    /// For every block column K, the block rows I > K of the pattern, in descending order
+    /// (`below[below_start[K]..below_start[K + 1]]`): the rows the backward substitution of
+    /// [`Envelope::solve_many`] gathers from.
+    below: Vec<usize>,
+    /// Where each block column's run of `below` starts (nb + 1 offsets).
+    below_start: Vec<usize>,
     /// Row-major lower triangle (entries left of `first[i]` unused).
     a: Vec<f64>,
     /// Whether the AVX2/FMA kernels run ([`simd_available`]).
@@ -88,10 +94,18 @@ impl Envelope {
     }
 
     fn with_pattern(n: usize, first: Vec<usize>, pattern: Vec<bool>) -> Self {
+        let nb = n / BLOCK;
+        let (mut below, mut below_start) = (Vec::new(), vec![0]);
+        for k in 0..nb {
+            below.extend((k + 1..nb).rev().filter(|&i| pattern[i * nb + k]));
+            below_start.push(below.len());
+        }
         Envelope {
             n,
             first,
             pattern,
+            below,
+            below_start,
             a: vec![0.0; n * n],
             simd: simd_available(),
         }
@@ -156,14 +170,13 @@ impl Envelope {
     /// is row i of column r), after [`Envelope::factor`]; the inner loops run over the
     /// right-hand sides.
     pub fn solve_many(&self, x: &mut [f64], nrhs: usize) {
-        let (n, first, a) = (self.n, self.first.as_slice(), self.a.as_slice());
         if self.simd {
             with_simd(
                 #[inline(always)]
-                || solve_lanes::<Fused>(n, first, a, x, nrhs),
+                || solve_lanes::<Fused>(self, x, nrhs),
             );
         } else {
-            solve_lanes::<Plain>(n, first, a, x, nrhs);
+            solve_lanes::<Plain>(self, x, nrhs);
         }
     }
 
@@ -312,10 +325,10 @@ fn factor_envelope<M: MulAdd>(n: usize, pattern: &[bool], a: &mut [f64]) -> bool
     true
 }
 
-/// Both substitutions of [`Envelope::solve`], for one right-hand side: the gather form with
-/// [`dot`]'s four partial sums (cheaper than the one-lane
-/// [`forward`]/[`backward`] of [`Envelope::solve_many`]; instruction counts in
-/// `benches/README.md`).
+/// Both substitutions of [`Envelope::solve`], for one right-hand side: the forward one in
+/// gather form with [`dot`]'s four partial sums, the backward one in scatter form along the
+/// contiguous rows (both cheaper than the one-lane [`forward`]/[`backward`] of
+/// [`Envelope::solve_many`]; instruction counts in `benches/README.md`).
 #[inline(always)]
 fn solve_one<M: MulAdd>(n: usize, first: &[usize], a: &[f64], x: &mut [f64]) {
     for i in 0..n {
@@ -335,7 +348,8 @@ fn solve_one<M: MulAdd>(n: usize, first: &[usize], a: &[f64], x: &mut [f64]) {
 
 /// Both substitutions of [`Envelope::solve_many`], dispatched on the lane count.
 #[inline(always)]
-fn solve_lanes<M: MulAdd>(n: usize, first: &[usize], a: &[f64], x: &mut [f64], nrhs: usize) {
+fn solve_lanes<M: MulAdd>(env: &Envelope, x: &mut [f64], nrhs: usize) {
+    let (n, first, a) = (env.n, env.first.as_slice(), env.a.as_slice());
     lanes!(
         nrhs,
         |N| forward::<M, N>(n, first, a, x, N, 0),
@@ -343,15 +357,15 @@ fn solve_lanes<M: MulAdd>(n: usize, first: &[usize], a: &[f64], x: &mut [f64], n
     );
     lanes!(
         nrhs,
-        |N| backward::<M, N>(n, first, a, x, N, 0),
-        (0..nrhs).for_each(|c| backward::<M, 1>(n, first, a, x, nrhs, c))
+        |N| backward::<M, N>(env, x, N, 0),
+        (0..nrhs).for_each(|c| backward::<M, 1>(env, x, nrhs, c))
     );
 }
 
 /// Lanes [c, c + W) of the forward substitution L Y = B of [`Envelope::solve_many`] (rows
 /// of `stride` lanes), in gather form: y_i = (b_i − Σ_{k<i} L_ik y_k) / L_ii with the sums in
 /// registers, two sets (alternate k) so that consecutive fused multiply-adds do not wait for
-/// each other.
+/// each other. The rows of X are reached through exact chunks (no bounds check per term).
 #[inline(always)]
 fn forward<M: MulAdd, const W: usize>(
     n: usize,
@@ -361,58 +375,78 @@ fn forward<M: MulAdd, const W: usize>(
     stride: usize,
     c: usize,
 ) {
+    assert!(c + W <= stride && x.len() >= n * stride && first.len() >= n);
     for i in 0..n {
         let fi = first[i];
         let row = &a[i * n + fi..i * n + i];
+        let (done, rest) = x.split_at_mut(i * stride);
+        let before = done[fi * stride..].chunks_exact(2 * stride);
         let (mut s0, mut s1) = ([0.0; W], [0.0; W]);
         let pairs = row.chunks_exact(2);
         if let [l] = pairs.remainder() {
-            let xk = &x[(i - 1) * stride + c..][..W];
+            // Row i − 1, the one left over by the pairs.
+            let xk = &before.remainder()[c..c + W];
             for r in 0..W {
                 s0[r] = M::mul_add(*l, xk[r], s0[r]);
             }
         }
-        for (p, l) in pairs.enumerate() {
-            let k = fi + 2 * p;
-            let x0 = &x[k * stride + c..][..W];
-            let x1 = &x[(k + 1) * stride + c..][..W];
+        for (l, xs) in pairs.zip(before) {
+            let (x0, x1) = (&xs[c..c + W], &xs[stride + c..stride + c + W]);
             for r in 0..W {
                 s0[r] = M::mul_add(l[0], x0[r], s0[r]);
                 s1[r] = M::mul_add(l[1], x1[r], s1[r]);
             }
         }
         let d = 1.0 / a[i * n + i];
-        for (r, t) in x[i * stride + c..][..W].iter_mut().enumerate() {
+        for (r, t) in rest[c..c + W].iter_mut().enumerate() {
             *t = (*t - (s0[r] + s1[r])) * d;
         }
     }
 }
 
-/// Lanes [c, c + W) of the backward substitution Lᵀ X = Y of [`Envelope::solve_many`]: x_i
-/// is final once the rows below have been subtracted; it is then scattered into the rows
-/// above (held in registers meanwhile).
+/// Lanes [c, c + W) of the backward substitution Lᵀ X = Y of [`Envelope::solve_many`], in
+/// gather form: x_k = (y_k − Σ_{i>k} L_ik x_i) / L_kk, the rows i taken in descending order
+/// (those of the blocks in `below`, then the rest of k's own block) into one sum per lane held
+/// in registers. The terms and their order are those of the scatter form (x_i, once final,
+/// subtracted from every row above it, i descending), which loaded and stored every row above
+/// for each i; the blocks outside the pattern hold exact zeros and are left out.
 #[inline(always)]
-fn backward<M: MulAdd, const W: usize>(
-    n: usize,
-    first: &[usize],
-    a: &[f64],
-    x: &mut [f64],
-    stride: usize,
-    c: usize,
-) {
-    for i in (0..n).rev() {
-        let fi = first[i];
-        let d = 1.0 / a[i * n + i];
-        let mut xi = [0.0; W];
-        for (v, t) in xi.iter_mut().zip(&mut x[i * stride + c..][..W]) {
-            *t *= d;
-            *v = *t;
-        }
-        for (k, &l) in (fi..i).zip(&a[i * n + fi..i * n + i]) {
-            for (t, v) in x[k * stride + c..][..W].iter_mut().zip(&xi) {
-                *t = M::mul_add(-l, *v, *t);
+fn backward<M: MulAdd, const W: usize>(env: &Envelope, x: &mut [f64], stride: usize, c: usize) {
+    let (n, a) = (env.n, env.a.as_slice());
+    assert!(c + W <= stride && x.len() >= n * stride && a.len() >= n * n);
+    for kb in (0..n / BLOCK).rev() {
+        let blocks = &env.below[env.below_start[kb]..env.below_start[kb + 1]];
+        let end = BLOCK * kb + BLOCK;
+        for k in (BLOCK * kb..end).rev() {
+            // `after` starts at row k + 1.
+            let (upto, after) = x.split_at_mut((k + 1) * stride);
+            let xk = &mut upto[k * stride + c..][..W];
+            let mut acc = [0.0; W];
+            acc.copy_from_slice(xk);
+            for &ib in blocks {
+                let rows = &after[(BLOCK * ib - k - 1) * stride..][..BLOCK * stride];
+                let l = &a[BLOCK * ib * n + k..][..(BLOCK - 1) * n + 1];
+                for r in (0..BLOCK).rev() {
+                    gather::<M, W>(&mut acc, l[r * n], &rows[r * stride + c..][..W]);
+                }
+            }
+            let own = after[..(end - k - 1) * stride].chunks_exact(stride);
+            for (j, xs) in own.enumerate().rev() {
+                gather::<M, W>(&mut acc, a[(k + 1 + j) * n + k], &xs[c..c + W]);
+            }
+            let d = 1.0 / a[k * n + k];
+            for (t, v) in xk.iter_mut().zip(&acc) {
+                *t = v * d;
             }
         }
+    }
+}
+
+/// acc −= l xᵢ, lane by lane (one term of [`backward`]).
+#[inline(always)]
+fn gather<M: MulAdd, const W: usize>(acc: &mut [f64; W], l: f64, xi: &[f64]) {
+    for r in 0..W {
+        acc[r] = M::mul_add(-l, xi[r], acc[r]);
     }
 }
 
