@@ -200,20 +200,29 @@ type Block = [[f64; 6]; 6];
 /// Copies block (`bi`, `bj`) of the row-major n × n matrix `a` into `m`.
 #[inline(always)]
 fn load(a: &[f64], n: usize, bi: usize, bj: usize, m: &mut Block) {
+    let rows = block_rows(a, n, bi, bj);
     for (r, row) in m.iter_mut().enumerate() {
-        let src = &a[(6 * bi + r) * n + 6 * bj..][..6];
+        let src = &rows[r * n..][..6];
         for (d, v) in row.iter_mut().zip(src) {
             *d = *v;
         }
     }
 }
 
+/// The storage from block (`bi`, `bj`)'s first entry through its last (row r of the block at
+/// `r * n`): one bounds check for the six rows.
+#[inline(always)]
+fn block_rows(a: &[f64], n: usize, bi: usize, bj: usize) -> &[f64] {
+    &a[6 * bi * n + 6 * bj..][..5 * n + 6]
+}
+
 /// Writes block (`bi`, `bj`); of a diagonal block only the lower triangle.
 #[inline(always)]
 fn store(a: &mut [f64], n: usize, bi: usize, bj: usize, m: &Block) {
+    let rows = &mut a[6 * bi * n + 6 * bj..][..5 * n + 6];
     for (r, row) in m.iter().enumerate() {
         let width = if bi == bj { r + 1 } else { 6 };
-        let dst = &mut a[(6 * bi + r) * n + 6 * bj..][..width];
+        let dst = &mut rows[r * n..][..width];
         for (d, v) in dst.iter_mut().zip(row) {
             *d = *v;
         }
@@ -224,15 +233,16 @@ fn store(a: &mut [f64], n: usize, bi: usize, bj: usize, m: &Block) {
 /// rank-one updates t −= X[:, k] Yᵀ[k, :], each row of t a register pair over the six k.
 #[inline(always)]
 fn sub_mul_t<M: MulAdd>(t: &mut Block, a: &[f64], n: usize, (bi, bj, bk): (usize, usize, usize)) {
+    let (xs, ys) = (block_rows(a, n, bi, bk), block_rows(a, n, bj, bk));
     let mut yt = [[0.0; 6]; 6];
     for c in 0..6 {
-        let y = &a[(6 * bj + c) * n + 6 * bk..][..6];
+        let y = &ys[c * n..][..6];
         for k in 0..6 {
             yt[k][c] = y[k];
         }
     }
     for (r, tr) in t.iter_mut().enumerate() {
-        let x = &a[(6 * bi + r) * n + 6 * bk..][..6];
+        let x = &xs[r * n..][..6];
         let mut acc = *tr;
         for k in 0..6 {
             for c in 0..6 {
@@ -269,7 +279,7 @@ fn factor_envelope<M: MulAdd>(n: usize, pattern: &[bool], a: &mut [f64]) -> bool
             for v in &s[c][..c] {
                 d = M::mul_add(-v, *v, d);
             }
-            if !(d > 0.0 && d.is_finite()) {
+            if !(d > 0.0 && d <= f64::MAX) {
                 return false;
             }
             s[c][c] = d.sqrt();
@@ -295,28 +305,16 @@ fn factor_envelope<M: MulAdd>(n: usize, pattern: &[bool], a: &mut [f64]) -> bool
                     sub_mul_t::<M>(&mut t, a, n, (i, j, k));
                 }
             }
-            // T L_JJ⁻ᵀ column by column on the columns of T (rows of its transpose):
-            // col_c = (col_c − Σ_{c'<c} L_cc' col_c') / L_cc.
-            let mut tt = [[0.0; 6]; 6];
-            for (r, tr) in t.iter().enumerate() {
-                for (c, v) in tr.iter().enumerate() {
-                    tt[c][r] = *v;
-                }
-            }
-            for c in 0..6 {
-                for cp in 0..c {
-                    let (l, prev) = (s[c][cp], tt[cp]);
-                    for (e, p) in tt[c].iter_mut().zip(&prev) {
-                        *e = M::mul_add(-l, *p, *e);
+            // T L_JJ⁻ᵀ row by row: x_c = (t_c − Σ_{c'<c} L_cc' x_c') / L_cc (the operations of
+            // the column-by-column form, each element's in the same order, without its two
+            // transposes of T).
+            for tr in t.iter_mut() {
+                for c in 0..6 {
+                    let mut v = tr[c];
+                    for cp in 0..c {
+                        v = M::mul_add(-s[c][cp], tr[cp], v);
                     }
-                }
-                for e in tt[c].iter_mut() {
-                    *e *= inv[c];
-                }
-            }
-            for (r, tr) in t.iter_mut().enumerate() {
-                for (c, v) in tr.iter_mut().enumerate() {
-                    *v = tt[c][r];
+                    tr[c] = v * inv[c];
                 }
             }
             store(a, n, i, j, &t);
