@@ -185,8 +185,22 @@ impl TensionOptimizer {
     }
 
     /// φ(t), φ'(t), φ''(t) with φ(t) = V(f̄ + t·dir); writes the point to `trial`, ∇_f̄ V there
-    /// to `gfull` and (t, φ(t)) to `phi_at`.
+    /// to `gfull` and (t, φ(t)) to `phi_at`. Compiled for AVX2 with `simd`, as
+    /// [`TensionOptimizer::assemble`].
     pub(super) fn phi(&mut self, t: f64) -> (f64, f64, f64) {
+        if self.simd {
+            with_simd(
+                #[inline(always)]
+                || self.phi_impl(t),
+            )
+        } else {
+            self.phi_impl(t)
+        }
+    }
+
+    /// The body of [`TensionOptimizer::phi`].
+    #[inline(always)]
+    fn phi_impl(&mut self, t: f64) -> (f64, f64, f64) {
         let n = self.layout.dim;
         self.phi_at = None;
         for i in 0..n {
@@ -221,8 +235,22 @@ impl TensionOptimizer {
     }
 
     /// Cost (30), gradient Eᵀ∇V and, with `hessian`, the Hessian Eᵀ∇²V E (lower triangle) at
-    /// `solution.fbar`.
+    /// `solution.fbar`. With `simd` the body is compiled for AVX2 (its sums stay separate
+    /// products and additions: the same results as the plain build, in wider registers).
     pub(super) fn assemble(&mut self, hessian: bool) -> f64 {
+        if self.simd {
+            with_simd(
+                #[inline(always)]
+                || self.assemble_impl(hessian),
+            )
+        } else {
+            self.assemble_impl(hessian)
+        }
+    }
+
+    /// The body of [`TensionOptimizer::assemble`].
+    #[inline(always)]
+    fn assemble_impl(&mut self, hessian: bool) -> f64 {
         let e = self.layout.free;
         let eps = self.eps;
         let et = self.et.as_slice();
