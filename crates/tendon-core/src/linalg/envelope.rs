@@ -562,4 +562,58 @@ mod tests {
             assert_eq!(sparse.get(25, 13), 0.0);
         }
     }
+
+    /// Many right-hand sides at once (the lane counts the controller and the fallback use,
+    /// and a single one) on an arrow whose last block skips the blocks between: every column
+    /// equals its own single solve and the dense solution, on both paths.
+    #[test]
+    fn many_lanes_match_the_single_and_dense_solves() {
+        let nb = 5;
+        let couples = |i: usize, j: usize| {
+            let (i, j) = (i.max(j), i.min(j));
+            i == j || (i == 1 && j == 0) || (i == 3 && j == 2) || (i == 4 && (j == 1 || j == 3))
+        };
+        let n = 6 * nb;
+        let dense = DMatrix::from_fn(n, n, |i, j| {
+            if i == j {
+                9.0
+            } else if couples(i / 6, j / 6) {
+                ((i * 5 + j * 5 + 3 * i * j) % 13) as f64 / 13.0 - 0.5
+            } else {
+                0.0
+            }
+        });
+        for simd in [true, false] {
+            let mut env = Envelope::with_blocks(nb, couples);
+            env.set_simd(simd);
+            for i in 0..n {
+                for j in env.first()[i]..=i {
+                    env.storage_mut()[i * n + j] = dense[(i, j)];
+                }
+            }
+            assert!(env.factor());
+            for nrhs in [1, 3, 4, 8, 20] {
+                let rhs = |i: usize, c: usize| ((i * 7 + c * 11) % 17) as f64 - 8.0;
+                let mut many: Vec<f64> = (0..n * nrhs).map(|k| rhs(k / nrhs, k % nrhs)).collect();
+                env.solve_many(&mut many, nrhs);
+                for c in 0..nrhs {
+                    let b = DVector::from_fn(n, |i, _| rhs(i, c));
+                    let mut one: Vec<f64> = b.iter().copied().collect();
+                    env.solve(&mut one);
+                    let exact = dense.clone().cholesky().unwrap().solve(&b);
+                    for i in 0..n {
+                        let x = many[i * nrhs + c];
+                        assert!(
+                            (x - one[i]).abs() <= 1e-12 * (1.0 + x.abs()),
+                            "{nrhs} {c} {i}"
+                        );
+                        assert!(
+                            (x - exact[i]).abs() <= 1e-10 * (1.0 + x.abs()),
+                            "{nrhs} {c} {i}"
+                        );
+                    }
+                }
+            }
+        }
+    }
 }
