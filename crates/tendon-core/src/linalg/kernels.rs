@@ -81,6 +81,14 @@ pub fn with_simd<R>(f: impl FnOnce() -> R) -> R {
     f()
 }
 
+/// [`with_simd`] when `on` (a caller's switch, e.g. off to compare with the plain build), else
+/// `f` itself. For code whose results must not depend on the path (plain products and sums only,
+/// no [`MulAdd`]): wider registers, the same bits.
+#[inline(always)]
+pub fn with_simd_when<R>(on: bool, f: impl FnOnce() -> R) -> R {
+    if on { with_simd(f) } else { f() }
+}
+
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn avx2_fma<R>(f: impl FnOnce() -> R) -> R {

@@ -4,7 +4,7 @@
 use super::TensionOptimizer;
 use super::dense::{gram_lower, mul_e, mul_et};
 use crate::linalg::cholesky::{cholesky_lower, cholesky_solve};
-use crate::linalg::kernels::{Fused, Plain, axpy, dot, with_simd};
+use crate::linalg::kernels::{Fused, Plain, axpy, dot, with_simd, with_simd_when};
 use crate::tension::constraints::MAX_LOCAL;
 
 impl TensionOptimizer {
@@ -188,14 +188,11 @@ impl TensionOptimizer {
     /// to `gfull` and (t, φ(t)) to `phi_at`. Compiled for AVX2 with `simd`, as
     /// [`TensionOptimizer::assemble`].
     pub(super) fn phi(&mut self, t: f64) -> (f64, f64, f64) {
-        if self.simd {
-            with_simd(
-                #[inline(always)]
-                || self.phi_impl(t),
-            )
-        } else {
-            self.phi_impl(t)
-        }
+        with_simd_when(
+            self.simd,
+            #[inline(always)]
+            || self.phi_impl(t),
+        )
     }
 
     /// The body of [`TensionOptimizer::phi`].
@@ -238,14 +235,11 @@ impl TensionOptimizer {
     /// `solution.fbar`. With `simd` the body is compiled for AVX2 (its sums stay separate
     /// products and additions: the same results as the plain build, in wider registers).
     pub(super) fn assemble(&mut self, hessian: bool) -> f64 {
-        if self.simd {
-            with_simd(
-                #[inline(always)]
-                || self.assemble_impl(hessian),
-            )
-        } else {
-            self.assemble_impl(hessian)
-        }
+        with_simd_when(
+            self.simd,
+            #[inline(always)]
+            || self.assemble_impl(hessian),
+        )
     }
 
     /// The body of [`TensionOptimizer::assemble`].
