@@ -302,15 +302,33 @@ fn add_outer_run<M: MulAdd>(n: usize, a: &mut [f64], run: &[Column], weights: &[
                 continue;
             }
             let mut block = [[0.0; 6]; 6];
-            for (g, &k) in run.iter().zip(weights) {
-                if k == 0.0 {
-                    continue;
+            if bq == bp {
+                // A diagonal block: rows 0-3 only up to column 3 (their entries above the
+                // diagonal are never read), one vector each.
+                for (g, &k) in run.iter().zip(weights) {
+                    if k == 0.0 {
+                        continue;
+                    }
+                    let w = &g.wrench[p];
+                    for (r, br) in block.iter_mut().enumerate() {
+                        let kx = k * w[r];
+                        let width = if r < 4 { 4 } else { 6 };
+                        for (e, &y) in br[..width].iter_mut().zip(&w[..width]) {
+                            *e = M::mul_add(kx, y, *e);
+                        }
+                    }
                 }
-                let (wp, wq) = (&g.wrench[p], &g.wrench[q]);
-                for (br, &x) in block.iter_mut().zip(wp) {
-                    let kx = k * x;
-                    for (e, &y) in br.iter_mut().zip(wq) {
-                        *e = M::mul_add(kx, y, *e);
+            } else {
+                for (g, &k) in run.iter().zip(weights) {
+                    if k == 0.0 {
+                        continue;
+                    }
+                    let (wp, wq) = (&g.wrench[p], &g.wrench[q]);
+                    for (br, &x) in block.iter_mut().zip(wp) {
+                        let kx = k * x;
+                        for (e, &y) in br.iter_mut().zip(wq) {
+                            *e = M::mul_add(kx, y, *e);
+                        }
                     }
                 }
             }
