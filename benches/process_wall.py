@@ -4,9 +4,11 @@
 Runs `BINARY simulate --duration D --json --quiet [--out FILE]` as fresh processes, the builds
 alternating run by run (so that a drift in the machine's speed hits them alike), and prints per
 build: the process wall time (as the caller waits for it: start, setup, loop, log, exit), the
-real-time factor of the best run, the process wall over the loop's wall (`loop_wall_s` of the
-summary) and the summary's `real_time_factor` over D / process wall (1 when the summary tells the
-truth about the whole process).
+real-time factor of the best run and the best of 3 for each group of 3 runs (the issue's
+acceptance measure), the loop's wall (`loop_wall_s` of the summary), the process wall over the
+loop's wall and the summary's `real_time_factor` over D / process wall (1 when the summary tells
+the truth about the whole process). With several builds, the ratios to the last one: of the
+medians, and run by run (neighbours in time, so that a drift of the machine's speed cancels more).
 
     python3 benches/process_wall.py target/release/tendon OTHER/tendon --runs 15
 
@@ -61,17 +63,32 @@ def main():
         walls = [w for w, _ in runs[b]]
         over_loop = [w / s["loop_wall_s"] for w, s in runs[b]]
         honest = [s["real_time_factor"] / (a.duration / w) for w, s in runs[b]]
+        loops = [s["loop_wall_s"] for _, s in runs[b]]
+        # The acceptance's measure: the best of 3 fresh processes, for each group of 3 runs.
+        groups = [a.duration / min(walls[i:i + 3]) for i in range(0, len(walls) - 2, 3)]
+        best3 = (f"{min(groups):.1f} / {statistics.median(groups):.1f} / {max(groups):.1f}"
+                 if groups else "fewer than 3 runs")
         print(f"{b}\n  process wall: median {1e3 * statistics.median(walls):.1f} ms, "
               f"min {1e3 * min(walls):.1f} ms (real-time factor {a.duration / min(walls):.1f})\n"
+              f"  real-time factor, best of 3 in {len(groups)} groups of 3 runs: "
+              f"min / median / max {best3}\n"
+              f"  loop wall: median {1e3 * statistics.median(loops):.1f} ms\n"
               f"  process / loop wall: median {statistics.median(over_loop):.3f} "
               f"({min(over_loop):.3f}-{max(over_loop):.3f})\n"
               f"  summary real_time_factor / (duration / process wall): median "
               f"{statistics.median(honest):.3f} ({min(honest):.3f}-{max(honest):.3f})")
     if len(a.binaries) > 1:
-        base = statistics.median([w for w, _ in runs[a.binaries[-1]]])
+        last = a.binaries[-1]
+        base = statistics.median([w for w, _ in runs[last]])
         for b in a.binaries[:-1]:
             m = statistics.median([w for w, _ in runs[b]])
-            print(f"median process wall {b} / {a.binaries[-1]}: {m / base:.2f}")
+            print(f"median process wall {b} / {last}: {m / base:.2f}")
+            # Run by run (neighbours in time, so a drift in the machine's speed cancels more).
+            for what, key in (("process wall", None), ("loop wall", "loop_wall_s")):
+                r = [(x[1][key] / y[1][key]) if key else x[0] / y[0]
+                     for x, y in zip(runs[b], runs[last])]
+                print(f"  {what} {b} / {last}, run by run: median {statistics.median(r):.3f} "
+                      f"({min(r):.3f}-{max(r):.3f})")
 
 
 if __name__ == "__main__":
