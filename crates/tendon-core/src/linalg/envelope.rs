@@ -453,6 +453,23 @@ mod tests {
     use super::*;
     use nalgebra::{DMatrix, DVector};
 
+    /// The block pattern of an arrow of 5 blocks: two chains of two blocks each and a last block
+    /// coupled to the end of each chain (the hand's fingers and object).
+    fn arrow(i: usize, j: usize) -> bool {
+        let (i, j) = (i.max(j), i.min(j));
+        i == j || (i == 1 && j == 0) || (i == 3 && j == 2) || (i == 4 && (j == 1 || j == 3))
+    }
+
+    /// Copies the envelope part of the lower triangle of `dense` into `env`.
+    fn assemble(env: &mut Envelope, dense: &DMatrix<f64>) {
+        let n = env.dim();
+        for i in 0..n {
+            for j in env.first()[i]..=i {
+                env.storage_mut()[i * n + j] = dense[(i, j)];
+            }
+        }
+    }
+
     /// Two dense 6 × 6 blocks coupled only through a third: the envelope factor and solves
     /// against nalgebra's dense Cholesky, on both paths.
     #[test]
@@ -482,11 +499,7 @@ mod tests {
         for simd in [true, false] {
             let mut env = Envelope::new(first.clone());
             env.set_simd(simd);
-            for i in 0..n {
-                for j in first[i]..=i {
-                    env.storage_mut()[i * n + j] = dense[(i, j)];
-                }
-            }
+            assemble(&mut env, &dense);
             assert!(env.factor());
             for i in 0..n {
                 for j in 0..=i {
@@ -514,11 +527,7 @@ mod tests {
     /// both equal the dense Cholesky.
     #[test]
     fn skipped_zero_blocks_change_nothing() {
-        let nb = 5;
-        let couples = |i: usize, j: usize| {
-            let (i, j) = (i.max(j), i.min(j));
-            i == j || (i == 1 && j == 0) || (i == 3 && j == 2) || (i == 4 && (j == 1 || j == 3))
-        };
+        let (nb, couples) = (5, arrow);
         let sparse = Envelope::with_blocks(nb, couples);
         let n = 6 * nb;
         assert_eq!(
@@ -546,11 +555,7 @@ mod tests {
             sparse.set_simd(simd);
             whole.set_simd(simd);
             for env in [&mut sparse, &mut whole] {
-                for i in 0..n {
-                    for j in env.first()[i]..=i {
-                        env.storage_mut()[i * n + j] = dense[(i, j)];
-                    }
-                }
+                assemble(env, &dense);
                 assert!(env.factor());
             }
             for i in 0..n {
@@ -568,11 +573,7 @@ mod tests {
     /// equals its own single solve and the dense solution, on both paths.
     #[test]
     fn many_lanes_match_the_single_and_dense_solves() {
-        let nb = 5;
-        let couples = |i: usize, j: usize| {
-            let (i, j) = (i.max(j), i.min(j));
-            i == j || (i == 1 && j == 0) || (i == 3 && j == 2) || (i == 4 && (j == 1 || j == 3))
-        };
+        let (nb, couples) = (5, arrow);
         let n = 6 * nb;
         let dense = DMatrix::from_fn(n, n, |i, j| {
             if i == j {
@@ -586,11 +587,7 @@ mod tests {
         for simd in [true, false] {
             let mut env = Envelope::with_blocks(nb, couples);
             env.set_simd(simd);
-            for i in 0..n {
-                for j in env.first()[i]..=i {
-                    env.storage_mut()[i * n + j] = dense[(i, j)];
-                }
-            }
+            assemble(&mut env, &dense);
             assert!(env.factor());
             for nrhs in [1, 3, 4, 8, 20] {
                 let rhs = |i: usize, c: usize| ((i * 7 + c * 11) % 17) as f64 - 8.0;
