@@ -51,12 +51,14 @@ fn simulate_hand<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let precision = Precision::parse(precision).ok_or_else(|| {
         pyo3::exceptions::PyValueError::new_err(format!(
-            "precision {precision:?}: expected single or double"
+            "precision {precision:?}: expected {}",
+            Precision::CHOICES
         ))
     })?;
     let compression = Compression::parse(compression).ok_or_else(|| {
         pyo3::exceptions::PyValueError::new_err(format!(
-            "compression {compression:?}: expected lz4, zstd or none"
+            "compression {compression:?}: expected {}",
+            Compression::CHOICES
         ))
     })?;
     if let Some(p) = &out {

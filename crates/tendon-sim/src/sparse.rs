@@ -301,34 +301,20 @@ fn add_outer_run<M: MulAdd>(n: usize, a: &mut [f64], run: &[Column], weights: &[
             if bq > bp {
                 continue;
             }
+            // In a diagonal block rows 0-3 stop at column 3 (their entries above the diagonal
+            // are never read): one vector each.
+            let diag = bq == bp;
             let mut block = [[0.0; 6]; 6];
-            if bq == bp {
-                // A diagonal block: rows 0-3 only up to column 3 (their entries above the
-                // diagonal are never read), one vector each.
-                for (g, &k) in run.iter().zip(weights) {
-                    if k == 0.0 {
-                        continue;
-                    }
-                    let w = &g.wrench[p];
-                    for (r, br) in block.iter_mut().enumerate() {
-                        let kx = k * w[r];
-                        let width = if r < 4 { 4 } else { 6 };
-                        for (e, &y) in br[..width].iter_mut().zip(&w[..width]) {
-                            *e = M::mul_add(kx, y, *e);
-                        }
-                    }
+            for (g, &k) in run.iter().zip(weights) {
+                if k == 0.0 {
+                    continue;
                 }
-            } else {
-                for (g, &k) in run.iter().zip(weights) {
-                    if k == 0.0 {
-                        continue;
-                    }
-                    let (wp, wq) = (&g.wrench[p], &g.wrench[q]);
-                    for (br, &x) in block.iter_mut().zip(wp) {
-                        let kx = k * x;
-                        for (e, &y) in br.iter_mut().zip(wq) {
-                            *e = M::mul_add(kx, y, *e);
-                        }
+                let (wp, wq) = (&g.wrench[p], &g.wrench[q]);
+                for (r, (br, &x)) in block.iter_mut().zip(wp).enumerate() {
+                    let kx = k * x;
+                    let width = if diag && r < 4 { 4 } else { 6 };
+                    for (e, &y) in br[..width].iter_mut().zip(&wq[..width]) {
+                        *e = M::mul_add(kx, y, *e);
                     }
                 }
             }

@@ -131,14 +131,16 @@ pub fn run(args: &Args, global: Global) -> Result<(), CliError> {
     }
     let compression = Compression::parse(&args.compression).ok_or_else(|| {
         CliError::input(format!(
-            "--compression {}: expected lz4, zstd or none",
-            args.compression
+            "--compression {}: expected {}",
+            args.compression,
+            Compression::CHOICES
         ))
     })?;
     let precision = Precision::parse(&args.precision).ok_or_else(|| {
         CliError::input(format!(
-            "--precision {}: expected single or double",
-            args.precision
+            "--precision {}: expected {}",
+            args.precision,
+            Precision::CHOICES
         ))
     })?;
     // Every output is checked before the run: a bad path fails now, with nothing written.

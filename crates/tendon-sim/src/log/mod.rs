@@ -69,6 +69,9 @@ pub enum Compression {
 }
 
 impl Compression {
+    /// The names [`Compression::parse`] accepts, for error messages.
+    pub const CHOICES: &'static str = "lz4, zstd or none";
+
     /// Parses `none`, `lz4` or `zstd`.
     pub fn parse(s: &str) -> Option<Compression> {
         match s {
@@ -93,6 +96,9 @@ pub enum Precision {
 }
 
 impl Precision {
+    /// The names [`Precision::parse`] accepts, for error messages.
+    pub const CHOICES: &'static str = "single or double";
+
     /// Parses `single` or `double`.
     pub fn parse(s: &str) -> Option<Precision> {
         match s {
