@@ -363,7 +363,9 @@ fn solve_lanes<M: MulAdd>(env: &Envelope, x: &mut [f64], nrhs: usize) {
 /// Lanes [c, c + W) of the forward substitution L Y = B of [`Envelope::solve_many`] (rows
 /// of `stride` lanes), in gather form: y_i = (b_i − Σ_{k<i} L_ik y_k) / L_ii with the sums in
 /// registers, two sets (alternate k) so that consecutive fused multiply-adds do not wait for
-/// each other. The rows of X are reached through exact chunks (no bounds check per term).
+/// each other. A block's six rows share their envelope start, so the rows of Y before the block
+/// are sliced once per block; the terms of a row are those of one pass from its envelope start
+/// (an odd row's last term first, then the pairs in order).
 #[inline(always)]
 fn forward<M: MulAdd, const W: usize>(
     n: usize,
@@ -373,70 +375,103 @@ fn forward<M: MulAdd, const W: usize>(
     stride: usize,
     c: usize,
 ) {
-    assert!(c + W <= stride && x.len() >= n * stride && first.len() >= n);
-    for i in 0..n {
-        let fi = first[i];
-        let row = &a[i * n + fi..i * n + i];
-        let (done, rest) = x.split_at_mut(i * stride);
-        let before = done[fi * stride..].chunks_exact(2 * stride);
-        let (mut s0, mut s1) = ([0.0; W], [0.0; W]);
-        let pairs = row.chunks_exact(2);
-        if let [l] = pairs.remainder() {
-            // Row i − 1, the one left over by the pairs.
-            let xk = &before.remainder()[c..c + W];
-            for r in 0..W {
-                s0[r] = M::mul_add(*l, xk[r], s0[r]);
+    assert!(c + W <= stride && x.len() >= n * stride && first.len() >= n && a.len() >= n * n);
+    for r0 in (0..n).step_by(BLOCK) {
+        let fi = first[r0];
+        let (done, rest) = x.split_at_mut(r0 * stride);
+        let before = &done[fi * stride..];
+        let own = &mut rest[..BLOCK * stride];
+        for q in 0..BLOCK {
+            let i = r0 + q;
+            let (off, inside) = a[i * n + fi..][..i - fi].split_at(r0 - fi);
+            let (ys, yi) = own.split_at_mut(q * stride);
+            let (mut s0, mut s1) = ([0.0; W], [0.0; W]);
+            let pairs = inside.chunks_exact(2);
+            let rows = ys.chunks_exact(2 * stride);
+            if let [l] = pairs.remainder() {
+                // Row i − 1, the one left over by the pairs.
+                let xk = &rows.remainder()[c..c + W];
+                for r in 0..W {
+                    s0[r] = M::mul_add(*l, xk[r], s0[r]);
+                }
             }
-        }
-        for (l, xs) in pairs.zip(before) {
-            let (x0, x1) = (&xs[c..c + W], &xs[stride + c..stride + c + W]);
-            for r in 0..W {
-                s0[r] = M::mul_add(l[0], x0[r], s0[r]);
-                s1[r] = M::mul_add(l[1], x1[r], s1[r]);
+            for (l, xs) in off.chunks_exact(2).zip(before.chunks_exact(2 * stride)) {
+                pair::<M, W>(&mut s0, &mut s1, l, xs, stride, c);
             }
-        }
-        let d = 1.0 / a[i * n + i];
-        for (r, t) in rest[c..c + W].iter_mut().enumerate() {
-            *t = (*t - (s0[r] + s1[r])) * d;
+            for (l, xs) in pairs.zip(rows) {
+                pair::<M, W>(&mut s0, &mut s1, l, xs, stride, c);
+            }
+            let d = 1.0 / a[i * n + i];
+            for (r, t) in yi[c..c + W].iter_mut().enumerate() {
+                *t = (*t - (s0[r] + s1[r])) * d;
+            }
         }
     }
 }
 
 /// Lanes [c, c + W) of the backward substitution Lᵀ X = Y of [`Envelope::solve_many`], in
 /// gather form: x_k = (y_k − Σ_{i>k} L_ik x_i) / L_kk, the rows i taken in descending order
-/// (those of the blocks in `below`, then the rest of k's own block) into one sum per lane held
-/// in registers. The terms and their order are those of the scatter form (x_i, once final,
-/// subtracted from every row above it, i descending), which loaded and stored every row above
-/// for each i; the blocks outside the pattern hold exact zeros and are left out.
+/// (those of the blocks in `below`, then the rest of k's own block) into one sum per lane.
+/// The terms and their order are those of the scatter form (x_i, once final, subtracted from
+/// every row above it, i descending), which loaded and stored every row above for each i; the
+/// blocks outside the pattern hold exact zeros and are left out. The terms of the blocks below
+/// are gathered block by block for the six rows of block K at once (each row's partial sum
+/// kept in its place in X), then the rows of K's own block one after the other.
 #[inline(always)]
 fn backward<M: MulAdd, const W: usize>(env: &Envelope, x: &mut [f64], stride: usize, c: usize) {
     let (n, a) = (env.n, env.a.as_slice());
     assert!(c + W <= stride && x.len() >= n * stride && a.len() >= n * n);
     for kb in (0..n / BLOCK).rev() {
         let blocks = &env.below[env.below_start[kb]..env.below_start[kb + 1]];
-        let end = BLOCK * kb + BLOCK;
-        for k in (BLOCK * kb..end).rev() {
-            // `after` starts at row k + 1.
-            let (upto, after) = x.split_at_mut((k + 1) * stride);
-            let xk = &mut upto[k * stride + c..][..W];
+        let (k0, end) = (BLOCK * kb, BLOCK * kb + BLOCK);
+        let (upto, after) = x.split_at_mut(end * stride);
+        let own = &mut upto[k0 * stride..];
+        for &ib in blocks {
+            let rows = &after[(BLOCK * ib - end) * stride..][..BLOCK * stride];
+            let l = &a[BLOCK * ib * n + k0..][..(BLOCK - 1) * n + BLOCK];
+            for q in (0..BLOCK).rev() {
+                let xk = &mut own[q * stride + c..][..W];
+                let mut acc = [0.0; W];
+                acc.copy_from_slice(xk);
+                for r in (0..BLOCK).rev() {
+                    gather::<M, W>(&mut acc, l[r * n + q], &rows[r * stride + c..][..W]);
+                }
+                xk.copy_from_slice(&acc);
+            }
+        }
+        let l = &a[k0 * n + k0..][..(BLOCK - 1) * n + BLOCK];
+        for q in (0..BLOCK).rev() {
+            let (xk, later) = own.split_at_mut((q + 1) * stride);
+            let xk = &mut xk[q * stride + c..][..W];
             let mut acc = [0.0; W];
             acc.copy_from_slice(xk);
-            for &ib in blocks {
-                let rows = &after[(BLOCK * ib - k - 1) * stride..][..BLOCK * stride];
-                let l = &a[BLOCK * ib * n + k..][..(BLOCK - 1) * n + 1];
-                for r in (0..BLOCK).rev() {
-                    gather::<M, W>(&mut acc, l[r * n], &rows[r * stride + c..][..W]);
-                }
+            for j in (q + 1..BLOCK).rev() {
+                let xs = &later[(j - q - 1) * stride + c..][..W];
+                gather::<M, W>(&mut acc, l[j * n + q], xs);
             }
-            let own = after[..(end - k - 1) * stride].chunks_exact(stride);
-            for (j, xs) in own.enumerate().rev() {
-                gather::<M, W>(&mut acc, a[(k + 1 + j) * n + k], &xs[c..c + W]);
-            }
-            let d = 1.0 / a[k * n + k];
+            let d = 1.0 / l[q * n + q];
             for (t, v) in xk.iter_mut().zip(&acc) {
                 *t = v * d;
             }
         }
+    }
+}
+
+/// s₀ += l₀ x_k, s₁ += l₁ x_(k+1), lane by lane, for the rows k, k + 1 in `xs` (two terms of
+/// [`forward`]).
+#[inline(always)]
+fn pair<M: MulAdd, const W: usize>(
+    s0: &mut [f64; W],
+    s1: &mut [f64; W],
+    l: &[f64],
+    xs: &[f64],
+    stride: usize,
+    c: usize,
+) {
+    let (x0, x1) = (&xs[c..c + W], &xs[stride + c..stride + c + W]);
+    for r in 0..W {
+        s0[r] = M::mul_add(l[0], x0[r], s0[r]);
+        s1[r] = M::mul_add(l[1], x1[r], s1[r]);
     }
 }
 
