@@ -216,6 +216,30 @@ fn block_rows(a: &[f64], n: usize, bi: usize, bj: usize) -> &[f64] {
     &a[6 * bi * n + 6 * bj..][..5 * n + 6]
 }
 
+/// Copies the transpose of block (`bi`, `bj`) of `a` into `m` (`m[c][r]` = entry (r, c)).
+#[inline(always)]
+fn load_transposed(a: &[f64], n: usize, bi: usize, bj: usize, m: &mut Block) {
+    let rows = block_rows(a, n, bi, bj);
+    for r in 0..6 {
+        let src = &rows[r * n..][..6];
+        for (c, v) in src.iter().enumerate() {
+            m[c][r] = *v;
+        }
+    }
+}
+
+/// Writes the transpose of `m` as the off-diagonal block (`bi`, `bj`) of `a`.
+#[inline(always)]
+fn store_transposed(a: &mut [f64], n: usize, bi: usize, bj: usize, m: &Block) {
+    let rows = &mut a[6 * bi * n + 6 * bj..][..5 * n + 6];
+    for r in 0..6 {
+        let dst = &mut rows[r * n..][..6];
+        for (c, d) in dst.iter_mut().enumerate() {
+            *d = m[c][r];
+        }
+    }
+}
+
 /// Writes block (`bi`, `bj`); of a diagonal block only the lower triangle.
 #[inline(always)]
 fn store(a: &mut [f64], n: usize, bi: usize, bj: usize, m: &Block) {
@@ -298,26 +322,30 @@ fn factor_envelope<M: MulAdd>(n: usize, pattern: &[bool], a: &mut [f64]) -> bool
             if !nonzero(i, j) {
                 continue;
             }
+            // Tᵀ (column c of T in row c), so that the substitution runs over the six rows
+            // of T at once: (T − Σ_K L_IK L_JKᵀ)ᵀ = A_IJᵀ − Σ_K L_JK L_IKᵀ.
             let mut t = [[0.0; 6]; 6];
-            load(a, n, i, j, &mut t);
+            load_transposed(a, n, i, j, &mut t);
             for k in 0..j {
                 if nonzero(i, k) && nonzero(j, k) {
-                    sub_mul_t::<M>(&mut t, a, n, (i, j, k));
+                    sub_mul_t::<M>(&mut t, a, n, (j, i, k));
                 }
             }
-            // T L_JJ⁻ᵀ row by row: x_c = (t_c − Σ_{c'<c} L_cc' x_c') / L_cc (the operations of
-            // the column-by-column form, each element's in the same order, without its two
-            // transposes of T).
-            for tr in t.iter_mut() {
-                for c in 0..6 {
-                    let mut v = tr[c];
-                    for cp in 0..c {
-                        v = M::mul_add(-s[c][cp], tr[cp], v);
+            // T L_JJ⁻ᵀ column by column, all rows at once: x_c = (t_c − Σ_{c'<c} L_cc' x_c') /
+            // L_cc (each element's operations in the order of the row-by-row form).
+            for c in 0..6 {
+                let mut v = t[c];
+                for cp in 0..c {
+                    let l = -s[c][cp];
+                    for (vr, x) in v.iter_mut().zip(&t[cp]) {
+                        *vr = M::mul_add(l, *x, *vr);
                     }
-                    tr[c] = v * inv[c];
+                }
+                for (d, vr) in t[c].iter_mut().zip(&v) {
+                    *d = vr * inv[c];
                 }
             }
-            store(a, n, i, j, &t);
+            store_transposed(a, n, i, j, &t);
         }
     }
     true
@@ -554,6 +582,33 @@ mod tests {
         }
         let mut bad = Envelope::new(first);
         assert!(!bad.factor(), "the zero matrix is not positive definite");
+    }
+
+    /// Three blocks all coupled (a finger of the hand): the off-diagonal block (2, 1) takes the
+    /// update through block 0 before its substitution. The factor equals the dense Cholesky,
+    /// on both paths.
+    #[test]
+    fn a_full_chain_matches_the_dense_cholesky() {
+        let n = 18;
+        let dense = DMatrix::from_fn(n, n, |i, j| {
+            if i == j {
+                7.0
+            } else {
+                ((i * 3 + j * 3 + 2 * i * j) % 13) as f64 / 13.0 - 0.5
+            }
+        });
+        let l = dense.clone().cholesky().unwrap().l();
+        for simd in [true, false] {
+            let mut env = Envelope::with_blocks(3, |_, _| true);
+            env.set_simd(simd);
+            assemble(&mut env, &dense);
+            assert!(env.factor());
+            for i in 0..n {
+                for j in 0..=i {
+                    assert!((env.get(i, j) - l[(i, j)]).abs() < 1e-12, "L[{i}][{j}]");
+                }
+            }
+        }
     }
 
     /// An arrow of two chains of two blocks each and a last block coupled to the end of each
