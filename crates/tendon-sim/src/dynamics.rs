@@ -350,10 +350,10 @@ impl System {
         }
         // For every component ∂f/∂θ = −k gᵀ: a contact spring extends at gᵀθ̇ and pushes back,
         // a tendon (its column along the pull) shortens at gᵀθ̇ and slackens.
-        for (a, col) in sc.gbar.cols.iter().enumerate() {
-            let k = sc.spring[a].0;
-            sc.rate[a] = col.dot(&sc.vel);
-            col.axpy(h * sc.f0[a] - h2 * k * sc.rate[a], &mut sc.rhs);
+        let springs = sc.gbar.cols.iter().zip(&sc.spring).zip(&sc.f0);
+        for (((col, &(k, _)), &f0), rate) in springs.zip(&mut sc.rate) {
+            *rate = col.dot(&sc.vel);
+            col.axpy(h * f0 - h2 * k * *rate, &mut sc.rhs);
         }
         for (w, (k, c)) in sc.weight.iter_mut().zip(&sc.spring) {
             *w = h * c + h2 * k;
@@ -375,11 +375,11 @@ impl System {
         sc.env.solve(&mut sc.rhs);
         // The forces the step applied: every spring at the end of the step, f̄₀ − h k gᵀθ̇₁ −
         // c gᵀΔθ̇ (what makes M Δθ̇ = h (Ḡ f̄ + gravity − gyroscopic) hold exactly).
-        for (a, col) in sc.gbar.cols.iter().enumerate() {
-            let (k, c) = sc.spring[a];
+        let springs = sc.gbar.cols.iter().zip(&sc.spring).zip(&sc.rate);
+        for (((col, &(k, c)), &rate), f0) in springs.zip(&mut sc.f0) {
             let dv = col.dot(&sc.rhs);
-            let v1 = sc.rate[a] + dv;
-            sc.f0[a] -= h * k * v1 + c * dv;
+            let v1 = rate + dv;
+            *f0 -= h * k * v1 + c * dv;
         }
         for (ci, (c, g)) in self.hand.connections.iter().zip(&sc.geoms).enumerate() {
             let o = self.offsets[ci];

@@ -61,6 +61,7 @@ impl Column {
     }
 
     /// gᵀ x for a vector `x` of 6 entries per body.
+    #[inline]
     pub fn dot(&self, x: &[f64]) -> f64 {
         let mut s = 0.0;
         for (b, w) in self.body[..self.len].iter().zip(&self.wrench) {
@@ -71,6 +72,7 @@ impl Column {
     }
 
     /// y += a g.
+    #[inline]
     pub fn axpy(&self, a: f64, y: &mut [f64]) {
         for (b, w) in self.body[..self.len].iter().zip(&self.wrench) {
             for (yi, wi) in y[6 * b..6 * b + 6].iter_mut().zip(w) {
