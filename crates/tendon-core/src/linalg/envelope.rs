@@ -516,6 +516,15 @@ mod tests {
         }
     }
 
+    /// The factor in `env` equals the dense Cholesky factor `l` entry by entry.
+    fn assert_factor_is(env: &Envelope, l: &DMatrix<f64>) {
+        for i in 0..env.dim() {
+            for j in 0..=i {
+                assert!((env.get(i, j) - l[(i, j)]).abs() < 1e-12, "L[{i}][{j}]");
+            }
+        }
+    }
+
     /// Two dense 6 × 6 blocks coupled only through a third: the envelope factor and solves
     /// against nalgebra's dense Cholesky, on both paths.
     #[test]
@@ -547,11 +556,7 @@ mod tests {
             env.set_simd(simd);
             assemble(&mut env, &dense);
             assert!(env.factor());
-            for i in 0..n {
-                for j in 0..=i {
-                    assert!((env.get(i, j) - l[(i, j)]).abs() < 1e-12, "L[{i}][{j}]");
-                }
-            }
+            assert_factor_is(&env, &l);
             let mut x: Vec<f64> = rhs.iter().copied().collect();
             env.solve(&mut x);
             assert!((&dense * DVector::from_column_slice(&x) - &rhs).amax() < 1e-10);
@@ -586,11 +591,7 @@ mod tests {
             env.set_simd(simd);
             assemble(&mut env, &dense);
             assert!(env.factor());
-            for i in 0..n {
-                for j in 0..=i {
-                    assert!((env.get(i, j) - l[(i, j)]).abs() < 1e-12, "L[{i}][{j}]");
-                }
-            }
+            assert_factor_is(&env, &l);
         }
     }
 
