@@ -320,8 +320,7 @@ fn add_outer_run<M: MulAdd>(n: usize, a: &mut [f64], run: &[Column], weights: &[
                     }
                 }
             }
-            // The block's six rows, one bounds check for all of them.
-            let rows = &mut a[6 * bp * n + 6 * bq..][..5 * n + 6];
+            let rows = envelope::block_rows_mut(a, n, bp, bq);
             for (r, br) in block.iter().enumerate() {
                 let row = &mut rows[r * n..][..6];
                 for (e, &y) in row.iter_mut().zip(br) {

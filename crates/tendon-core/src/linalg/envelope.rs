@@ -197,11 +197,17 @@ impl Envelope {
 /// A 6 × 6 block (one body's coordinates against another's), row-major.
 type Block = [[f64; 6]; 6];
 
-/// The storage from block (`bi`, `bj`)'s first entry through its last (row r of the block at
-/// `r * n`): one bounds check for the six rows.
+/// The storage of the row-major n × n matrix `a` from block (`bi`, `bj`)'s first entry through
+/// its last (row r of the block at `r * n`): one bounds check for the six rows.
 #[inline(always)]
-fn block_rows(a: &[f64], n: usize, bi: usize, bj: usize) -> &[f64] {
-    &a[6 * bi * n + 6 * bj..][..5 * n + 6]
+pub fn block_rows(a: &[f64], n: usize, bi: usize, bj: usize) -> &[f64] {
+    &a[BLOCK * bi * n + BLOCK * bj..][..(BLOCK - 1) * n + BLOCK]
+}
+
+/// [`block_rows`], mutable (to write or add to the block).
+#[inline(always)]
+pub fn block_rows_mut(a: &mut [f64], n: usize, bi: usize, bj: usize) -> &mut [f64] {
+    &mut a[BLOCK * bi * n + BLOCK * bj..][..(BLOCK - 1) * n + BLOCK]
 }
 
 /// Copies the transpose of block (`bi`, `bj`) of `a` into `m` (`m[c][r]` = entry (r, c)).
@@ -220,7 +226,7 @@ fn load_transposed(a: &[f64], n: usize, bi: usize, bj: usize, m: &mut Block) {
 /// lower triangle.
 #[inline(always)]
 fn store_transposed(a: &mut [f64], n: usize, bi: usize, bj: usize, m: &Block) {
-    let rows = &mut a[6 * bi * n + 6 * bj..][..5 * n + 6];
+    let rows = block_rows_mut(a, n, bi, bj);
     for r in 0..6 {
         let width = if bi == bj { r + 1 } else { 6 };
         let dst = &mut rows[r * n..][..width];
