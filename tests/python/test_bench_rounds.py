@@ -1,0 +1,73 @@
+"""benches/bench_rounds.py on stand-in bench binaries: criterion's lines are read (names on the
+same line or the line before, every unit), rounds alternate, and the ratios are the builds'."""
+
+import stat
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+SCRIPT = Path(__file__).resolve().parents[2] / "benches" / "bench_rounds.py"
+
+
+def fake_bench(tmp_path, name, lines):
+    """An executable that prints `lines` as a criterion bench binary would and logs its calls."""
+    path = tmp_path / name
+    log = tmp_path / "calls.log"
+    body = "\n".join(f"echo '{line}'" for line in lines)
+    path.write_text(f"#!/bin/sh\necho {name} >> {log}\n{body}\n")
+    path.chmod(path.stat().st_mode | stat.S_IXUSR)
+    return path
+
+
+def run(*args):
+    return subprocess.run([sys.executable, str(SCRIPT), *map(str, args)],
+                          capture_output=True, text=True)
+
+
+def test_ratios_round_by_round(tmp_path):
+    new = fake_bench(tmp_path, "new", [
+        "Benchmarking simulate/default_3s: Analyzing",
+        "simulate/default_3s     time:   [99.0 ms 100.0 ms 101.0 ms]",
+        "simulate/a_function_with_a_long_name",
+        "                        time:   [1.9 µs 2.0 µs 2.1 µs]",
+    ])
+    old = fake_bench(tmp_path, "old", [
+        "simulate/default_3s     time:   [0.19 s 0.2 s 0.21 s]",
+        "                        change: [+1.0% +2.0% +3.0%] (p = 0.01 < 0.05)",
+        "simulate/a_function_with_a_long_name",
+        "                        time:   [990 ns 1000 ns 1010 ns]",
+    ])
+    p = run(new, old, "--rounds", 3)
+    assert p.returncode == 0, p.stderr
+    out = p.stdout
+    assert "2 function(s)" in out and "3 rounds" in out
+    # 100 ms against 0.2 s, 2 µs against 1000 ns, every round.
+    assert "median 0.500 (0.500-0.500)" in out
+    assert "median 2.000 (2.000-2.000)" in out
+    assert "median 100 ms" in out and "median 200 ms" in out
+    # One run for the function list, then three rounds, the order flipping each round.
+    calls = (tmp_path / "calls.log").read_text().split()
+    assert calls == ["new", "new", "old", "old", "new", "new", "old"]
+
+
+@pytest.mark.parametrize("with_binaries, args, message", [
+    (True, ["--rounds", "0"], "--rounds must be at least 1"),
+    (False, [], "give two or more bench binaries"),
+])
+def test_bad_arguments_are_one_line(tmp_path, with_binaries, args, message):
+    builds = [fake_bench(tmp_path, b, ["x/y time:   [1 ms 1 ms 1 ms]"]) for b in ("new", "old")]
+    p = run(*(builds if with_binaries else []), *args)
+    assert p.returncode != 0
+    assert message in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1
+
+
+def test_a_missing_binary_and_a_missing_function_are_named(tmp_path):
+    new = fake_bench(tmp_path, "new", ["x/y     time:   [1 ms 1 ms 1 ms]"])
+    p = run(new, tmp_path / "absent")
+    assert p.returncode != 0 and "no such bench binary" in p.stderr and "absent" in p.stderr
+    other = fake_bench(tmp_path, "other", ["x/z     time:   [1 ms 1 ms 1 ms]"])
+    p = run(new, other, "--rounds", 1)
+    assert p.returncode != 0 and "no result for x/y" in p.stderr
