@@ -210,6 +210,18 @@ pub fn block_rows_mut(a: &mut [f64], n: usize, bi: usize, bj: usize) -> &mut [f6
     &mut a[BLOCK * bi * n + BLOCK * bj..][..(BLOCK - 1) * n + BLOCK]
 }
 
+/// Copies block (`bi`, `bj`) of the row-major n × n matrix `a` into `m`.
+#[inline(always)]
+fn load(a: &[f64], n: usize, bi: usize, bj: usize, m: &mut Block) {
+    let rows = block_rows(a, n, bi, bj);
+    for (r, row) in m.iter_mut().enumerate() {
+        let src = &rows[r * n..][..6];
+        for (d, v) in row.iter_mut().zip(src) {
+            *d = *v;
+        }
+    }
+}
+
 /// Copies the transpose of block (`bi`, `bj`) of `a` into `m` (`m[c][r]` = entry (r, c)).
 #[inline(always)]
 fn load_transposed(a: &[f64], n: usize, bi: usize, bj: usize, m: &mut Block) {
@@ -222,16 +234,27 @@ fn load_transposed(a: &[f64], n: usize, bi: usize, bj: usize, m: &mut Block) {
     }
 }
 
-/// Writes the transpose of `m` as block (`bi`, `bj`) of `a`; of a diagonal block only the
-/// lower triangle.
+/// Writes the transpose of `m` as the off-diagonal block (`bi`, `bj`) of `a`.
 #[inline(always)]
 fn store_transposed(a: &mut [f64], n: usize, bi: usize, bj: usize, m: &Block) {
     let rows = block_rows_mut(a, n, bi, bj);
     for r in 0..6 {
-        let width = if bi == bj { r + 1 } else { 6 };
-        let dst = &mut rows[r * n..][..width];
+        let dst = &mut rows[r * n..][..6];
         for (c, d) in dst.iter_mut().enumerate() {
             *d = m[c][r];
+        }
+    }
+}
+
+/// Writes block (`bi`, `bj`); of a diagonal block only the lower triangle.
+#[inline(always)]
+fn store(a: &mut [f64], n: usize, bi: usize, bj: usize, m: &Block) {
+    let rows = block_rows_mut(a, n, bi, bj);
+    for (r, row) in m.iter().enumerate() {
+        let width = if bi == bj { r + 1 } else { 6 };
+        let dst = &mut rows[r * n..][..width];
+        for (d, v) in dst.iter_mut().zip(row) {
+            *d = *v;
         }
     }
 }
@@ -273,10 +296,8 @@ fn factor_envelope<M: MulAdd>(n: usize, pattern: &[bool], a: &mut [f64]) -> bool
     let nb = n / 6;
     let nonzero = |i: usize, j: usize| pattern[i * nb + j];
     for j in 0..nb {
-        // Sᵀ (column c of the block in row c: the column-by-column Cholesky then runs over
-        // the six rows at once; the entries above the diagonal are never read).
         let mut s = [[0.0; 6]; 6];
-        load_transposed(a, n, j, j, &mut s);
+        load(a, n, j, j, &mut s);
         for k in 0..j {
             if nonzero(j, k) {
                 sub_mul_t::<M>(&mut s, a, n, (j, j, k));
@@ -284,29 +305,25 @@ fn factor_envelope<M: MulAdd>(n: usize, pattern: &[bool], a: &mut [f64]) -> bool
         }
         let mut inv = [0.0; 6];
         for c in 0..6 {
-            // Column c below the diagonal and the pivot: s_rc − Σ_{k<c} L_rk L_ck, each
-            // element's terms in the order of k.
-            let mut v = s[c];
-            // Indexed, not `s[..c].iter()`: the iterator form compiled to 11 % more
-            // instructions for the whole factorization.
-            #[allow(clippy::needless_range_loop)]
-            for k in 0..c {
-                let l = -s[k][c];
-                for (vr, x) in v.iter_mut().zip(&s[k]) {
-                    *vr = M::mul_add(l, *x, *vr);
-                }
+            let mut d = s[c][c];
+            for v in &s[c][..c] {
+                d = M::mul_add(-v, *v, d);
             }
-            let d = v[c];
             if !(d > 0.0 && d <= f64::MAX) {
                 return false;
             }
-            let diag = d.sqrt();
-            inv[c] = 1.0 / diag;
-            for (r, (o, vr)) in s[c].iter_mut().zip(&v).enumerate() {
-                *o = if r == c { diag } else { vr * inv[c] };
+            s[c][c] = d.sqrt();
+            inv[c] = 1.0 / s[c][c];
+            let sc = s[c];
+            for sr in s.iter_mut().skip(c + 1) {
+                let mut v = sr[c];
+                for (x, y) in sr[..c].iter().zip(&sc[..c]) {
+                    v = M::mul_add(-x, *y, v);
+                }
+                sr[c] = v * inv[c];
             }
         }
-        store_transposed(a, n, j, j, &s);
+        store(a, n, j, j, &s);
         for i in j + 1..nb {
             if !nonzero(i, j) {
                 continue;
@@ -325,7 +342,7 @@ fn factor_envelope<M: MulAdd>(n: usize, pattern: &[bool], a: &mut [f64]) -> bool
             for c in 0..6 {
                 let mut v = t[c];
                 for cp in 0..c {
-                    let l = -s[cp][c];
+                    let l = -s[c][cp];
                     for (vr, x) in v.iter_mut().zip(&t[cp]) {
                         *vr = M::mul_add(l, *x, *vr);
                     }
