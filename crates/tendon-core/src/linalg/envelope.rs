@@ -303,6 +303,9 @@ fn factor_envelope<M: MulAdd>(n: usize, pattern: &[bool], a: &mut [f64]) -> bool
                 sub_mul_t::<M>(&mut s, a, n, (j, j, k));
             }
         }
+        // The diagonal block in row form: the entries of a column below its pivot are
+        // independent sums. (Held transposed and run over six lanes like the off-diagonal
+        // blocks, it executes fewer instructions but waits longer: benches/README.md.)
         let mut inv = [0.0; 6];
         for c in 0..6 {
             let mut d = s[c][c];
