@@ -246,13 +246,12 @@ fn store_transposed(a: &mut [f64], n: usize, bi: usize, bj: usize, m: &Block) {
     }
 }
 
-/// Writes block (`bi`, `bj`); of a diagonal block only the lower triangle.
+/// Writes the lower triangle of `m` as the diagonal block (`j`, `j`) of `a`.
 #[inline(always)]
-fn store(a: &mut [f64], n: usize, bi: usize, bj: usize, m: &Block) {
-    let rows = block_rows_mut(a, n, bi, bj);
+fn store_lower(a: &mut [f64], n: usize, j: usize, m: &Block) {
+    let rows = block_rows_mut(a, n, j, j);
     for (r, row) in m.iter().enumerate() {
-        let width = if bi == bj { r + 1 } else { 6 };
-        let dst = &mut rows[r * n..][..width];
+        let dst = &mut rows[r * n..][..r + 1];
         for (d, v) in dst.iter_mut().zip(row) {
             *d = *v;
         }
@@ -326,7 +325,7 @@ fn factor_envelope<M: MulAdd>(n: usize, pattern: &[bool], a: &mut [f64]) -> bool
                 sr[c] = v * inv[c];
             }
         }
-        store(a, n, j, j, &s);
+        store_lower(a, n, j, &s);
         for i in j + 1..nb {
             if !nonzero(i, j) {
                 continue;
