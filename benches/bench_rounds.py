@@ -12,13 +12,13 @@ round (neighbours in time, so the drift cancels), and the median and range of th
     python3 benches/bench_rounds.py NEW/deps/simulate-HASH OLD/deps/simulate-HASH   # prebuilt
 
 `--against REV` builds the bench of this checkout and of the git revision REV (a worktree and a
-target directory of its own under target/bench-rounds/, kept for the next call), then runs them.
+target directory of its own under target/bench-rounds/, kept for the next call: `builds.py`),
+then runs them.
 Each run gets a criterion home of its own, so neither build's saved baseline is the other's.
 Standard library only.
 """
 
 import argparse
-import json
 import os
 import re
 import statistics
@@ -28,46 +28,10 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+import builds
+
 UNITS = {"ps": 1e-12, "ns": 1e-9, "µs": 1e-6, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 TIME = re.compile(r"^(\S*)\s+time:\s+\[\S+ \S+ (\S+) (\S+) \S+ \S+\]")
-
-
-def build(bench, cwd, target_dir=None):
-    """Builds the criterion bench `bench` in the workspace at `cwd`: the path of its binary."""
-    cmd = ["cargo", "bench", "--bench", bench, "--no-run", "--message-format=json"]
-    if target_dir is not None:
-        cmd += ["--target-dir", str(target_dir)]
-    print(f"building `{bench}` in {cwd} ...", flush=True)
-    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"{' '.join(cmd)} in {cwd}: exit {p.returncode}:\n{p.stderr.strip()[-2000:]}")
-    for line in p.stdout.splitlines():
-        try:
-            msg = json.loads(line)
-        except json.JSONDecodeError:
-            continue
-        target = msg.get("target", {})
-        if msg.get("executable") and target.get("name") == bench and "bench" in target.get("kind", []):
-            return msg["executable"]
-    sys.exit(f"{' '.join(cmd)} in {cwd}: no executable for the bench `{bench}` in its output")
-
-
-def worktree(rev):
-    """A worktree of `rev` under target/bench-rounds/ (made once, reused)."""
-    p = subprocess.run(["git", "rev-parse", "--verify", f"{rev}^{{commit}}"], cwd=ROOT,
-                       capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"--against {rev}: not a commit of this repository ({p.stderr.strip()})")
-    commit = p.stdout.strip()
-    tree = ROOT / "target" / "bench-rounds" / commit[:12]
-    if not (tree / "Cargo.toml").exists():
-        tree.parent.mkdir(parents=True, exist_ok=True)
-        r = subprocess.run(["git", "worktree", "add", "--detach", str(tree), commit], cwd=ROOT,
-                           capture_output=True, text=True)
-        if r.returncode != 0:
-            sys.exit(f"git worktree add {tree} {commit}: {r.stderr.strip()}")
-    return tree
 
 
 def run(binary, args, home):
@@ -116,8 +80,7 @@ def main():
     if a.against:
         if a.binaries:
             sys.exit("give either --against REV or bench binaries, not both")
-        tree = worktree(a.against)
-        binaries = [build(a.bench, ROOT), build(a.bench, tree, tree / "target")]
+        binaries = builds.this_and(a.against, lambda cwd, target: builds.bench(a.bench, cwd, target))
         labels = ["this checkout", a.against]
     else:
         if len(a.binaries) < 2:

@@ -11,6 +11,7 @@ the truth about the whole process). With several builds, the ratios to the last 
 medians, and run by run (neighbours in time, so that a drift of the machine's speed cancels more).
 
     python3 benches/process_wall.py target/release/tendon OTHER/tendon --runs 15
+    python3 benches/process_wall.py --against 28de43c --runs 15   # builds both (builds.py)
 
 Every run writes over the same output file, as a user's rerun does. Standard library only.
 """
@@ -23,6 +24,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+import builds
 
 
 def run(binary, duration, out, extra=()):
@@ -40,13 +43,25 @@ def run(binary, duration, out, extra=()):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("binaries", nargs="+", help="tendon binaries to compare")
+    ap.add_argument("binaries", nargs="*", help="tendon binaries to compare (the last is the baseline)")
+    ap.add_argument("--against", metavar="REV", help="build this checkout's and REV's `tendon` (the baseline)")
     ap.add_argument("--runs", type=int, default=15, help="fresh processes per build")
     ap.add_argument("--duration", type=float, default=3.0, help="simulated seconds")
     ap.add_argument("--no-out", action="store_true", help="run without --out (nothing logged)")
     ap.add_argument("--dir", type=Path, help="where the output files go (default: a temporary directory)")
     ap.add_argument("--extra", default="", help="more arguments for simulate, e.g. '--compression none'")
     a = ap.parse_args()
+    if a.runs < 1:
+        sys.exit(f"--runs must be at least 1, got {a.runs}")
+    if a.against:
+        if a.binaries:
+            sys.exit("give either --against REV or tendon binaries, not both")
+        a.binaries = builds.this_and(a.against, builds.cli)
+    elif not a.binaries:
+        sys.exit("give one or more tendon binaries, or --against REV")
+    missing = [b for b in a.binaries if not Path(b).is_file()]
+    if missing:
+        sys.exit(f"no such tendon binary: {missing[0]}")
     tmp = None if a.dir else tempfile.TemporaryDirectory()
     where = a.dir or Path(tmp.name)
     outs = {b: None if a.no_out else where / f"run{i}.mcap" for i, b in enumerate(a.binaries)}
@@ -61,9 +76,11 @@ def main():
           f"{'' if a.no_out else ' --out FILE'}{' ' + a.extra if a.extra else ''}` per build")
     for b in a.binaries:
         walls = [w for w, _ in runs[b]]
-        over_loop = [w / s["loop_wall_s"] for w, s in runs[b]]
-        honest = [s["real_time_factor"] / (a.duration / w) for w, s in runs[b]]
-        loops = [s["loop_wall_s"] for _, s in runs[b]]
+        # Builds before issue 15 have no `loop_wall_s` (and timed only the loop).
+        loops = [s.get("loop_wall_s") for _, s in runs[b]]
+        over_loop = [w / l if l else None for w, l in zip(walls, loops)]
+        honest = [s["real_time_factor"] / (a.duration / w) if "real_time_factor" in s else None
+                  for w, s in runs[b]]
         # The acceptance's measure: the best of 3 fresh processes, for each group of 3 runs.
         groups = [a.duration / min(walls[i:i + 3]) for i in range(0, len(walls) - 2, 3)]
         best3 = (f"{min(groups):.1f} / {statistics.median(groups):.1f} / {max(groups):.1f}"
@@ -72,11 +89,9 @@ def main():
               f"min {1e3 * min(walls):.1f} ms (real-time factor {a.duration / min(walls):.1f})\n"
               f"  real-time factor, best of 3 in {len(groups)} groups of 3 runs: "
               f"min / median / max {best3}\n"
-              f"  loop wall: median {1e3 * statistics.median(loops):.1f} ms\n"
-              f"  process / loop wall: median {statistics.median(over_loop):.3f} "
-              f"({min(over_loop):.3f}-{max(over_loop):.3f})\n"
-              f"  summary real_time_factor / (duration / process wall): median "
-              f"{statistics.median(honest):.3f} ({min(honest):.3f}-{max(honest):.3f})")
+              f"  loop wall: {spread(loops, 1e3, '.1f', ' ms')}\n"
+              f"  process / loop wall: {spread(over_loop)}\n"
+              f"  summary real_time_factor / (duration / process wall): {spread(honest)}")
     if len(a.binaries) > 1:
         last = a.binaries[-1]
         base = statistics.median([w for w, _ in runs[last]])
@@ -85,11 +100,19 @@ def main():
             print(f"median process wall {b} / {last}: {m / base:.2f}")
             # Run by run (neighbours in time, so a drift in the machine's speed cancels more).
             for what, key in (("process wall", None), ("loop wall", "loop_wall_s")):
-                r = [(x[1][key] / y[1][key]) if key else x[0] / y[0]
+                r = [(x[1].get(key) / y[1].get(key)
+                      if x[1].get(key) and y[1].get(key) else None) if key else x[0] / y[0]
                      for x, y in zip(runs[b], runs[last])]
-                print(f"  {what} {b} / {last}, run by run: median {statistics.median(r):.3f} "
-                      f"({min(r):.3f}-{max(r):.3f})")
+                print(f"  {what} {b} / {last}, run by run: {spread(r)}")
 
+
+def spread(values, scale=1.0, spec=".3f", unit=""):
+    """`median M (min-max)` of `values`, or why there is none (a build without the key)."""
+    if any(v is None for v in values):
+        return "not in the summary (a build before issue 15)"
+    v = [x * scale for x in values]
+    return (f"median {statistics.median(v):{spec}}{unit} "
+            f"({min(v):{spec}}-{max(v):{spec}}{unit})")
 
 if __name__ == "__main__":
     main()

@@ -1,5 +1,6 @@
-"""benches/bench_rounds.py on stand-in bench binaries: criterion's lines are read (names on the
-same line or the line before, every unit), rounds alternate, and the ratios are the builds'."""
+"""The side-by-side scripts of benches/ on stand-in binaries: bench_rounds.py reads criterion's
+lines (names on the same line or the line before, every unit), alternates the rounds and reports
+the builds' ratios; process_wall.py reads the summaries, also of a build before issue 15."""
 
 import stat
 import subprocess
@@ -8,7 +9,8 @@ from pathlib import Path
 
 import pytest
 
-SCRIPT = Path(__file__).resolve().parents[2] / "benches" / "bench_rounds.py"
+BENCHES = Path(__file__).resolve().parents[2] / "benches"
+SCRIPT = BENCHES / "bench_rounds.py"
 
 
 def fake_bench(tmp_path, name, lines):
@@ -71,3 +73,42 @@ def test_a_missing_binary_and_a_missing_function_are_named(tmp_path):
     other = fake_bench(tmp_path, "other", ["x/z     time:   [1 ms 1 ms 1 ms]"])
     p = run(new, other, "--rounds", 1)
     assert p.returncode != 0 and "no result for x/y" in p.stderr
+
+
+def fake_tendon(tmp_path, name, summary):
+    """An executable that answers `simulate ... --json` with the JSON object `summary`."""
+    path = tmp_path / name
+    path.write_text(f"#!/bin/sh\necho '{summary}'\n")
+    path.chmod(path.stat().st_mode | stat.S_IXUSR)
+    return path
+
+
+def test_process_wall_reads_old_and_new_summaries(tmp_path):
+    new = fake_tendon(tmp_path, "new", '{"loop_wall_s": 0.001, "real_time_factor": 2000.0}')
+    old = fake_tendon(tmp_path, "old", '{"real_time_factor": 3000.0}')
+    p = subprocess.run([sys.executable, str(BENCHES / "process_wall.py"), str(new), str(old),
+                        "--runs", "3", "--no-out"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    out = p.stdout
+    assert "3 alternating runs" in out
+    assert out.count("best of 3 in 1 groups of 3 runs") == 2
+    # The old build has no loop wall: said, not guessed.
+    lines = [line.strip() for line in out.splitlines()]
+    assert lines.count("loop wall: not in the summary (a build before issue 15)") == 1
+    assert sum(line.startswith("loop wall: median") for line in lines) == 1
+    assert sum(line.startswith("process / loop wall: median") for line in lines) == 1
+    assert "loop wall " + str(new) + " / " + str(old) + ", run by run: not in the summary" in out
+    assert "process wall " + str(new) + " / " + str(old) + ", run by run: median" in out
+
+
+@pytest.mark.parametrize("args, message", [
+    ([], "give one or more tendon binaries"),
+    (["/no/such/tendon"], "no such tendon binary: /no/such/tendon"),
+    (["--runs", "0", "/bin/true"], "--runs must be at least 1"),
+])
+def test_process_wall_bad_arguments_are_one_line(args, message):
+    p = subprocess.run([sys.executable, str(BENCHES / "process_wall.py"), *args],
+                       capture_output=True, text=True)
+    assert p.returncode != 0
+    assert message in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1

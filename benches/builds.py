@@ -1,0 +1,69 @@
+"""Builds of this checkout and of another git revision, for the side-by-side scripts
+(`bench_rounds.py`, `process_wall.py`): a worktree of the revision under target/bench-rounds/
+(made once and reused), and cargo's own report of the executable it built. Standard library only.
+"""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def worktree(rev):
+    """A worktree of `rev` under target/bench-rounds/ (made once, reused)."""
+    p = subprocess.run(["git", "rev-parse", "--verify", f"{rev}^{{commit}}"], cwd=ROOT,
+                       capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"--against {rev}: not a commit of this repository ({p.stderr.strip()})")
+    commit = p.stdout.strip()
+    tree = ROOT / "target" / "bench-rounds" / commit[:12]
+    if not (tree / "Cargo.toml").exists():
+        tree.parent.mkdir(parents=True, exist_ok=True)
+        r = subprocess.run(["git", "worktree", "add", "--detach", str(tree), commit], cwd=ROOT,
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            sys.exit(f"git worktree add {tree} {commit}: {r.stderr.strip()}")
+    return tree
+
+
+def executable(cmd, cwd, name, kind):
+    """Runs the cargo build `cmd` (with `--message-format=json`) in `cwd`: the path of the
+    executable of target `name` of kind `kind` ("bench" or "bin")."""
+    print(f"building `{name}` in {cwd} ...", flush=True)
+    p = subprocess.run([*cmd, "--message-format=json"], cwd=cwd, capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"{' '.join(cmd)} in {cwd}: exit {p.returncode}:\n{p.stderr.strip()[-2000:]}")
+    for line in p.stdout.splitlines():
+        try:
+            msg = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        target = msg.get("target", {})
+        if msg.get("executable") and target.get("name") == name and kind in target.get("kind", []):
+            return msg["executable"]
+    sys.exit(f"{' '.join(cmd)} in {cwd}: no executable `{name}` in its output")
+
+
+def bench(name, cwd=ROOT, target_dir=None):
+    """The criterion bench binary `name`, built in the workspace at `cwd`."""
+    cmd = ["cargo", "bench", "--bench", name, "--no-run"]
+    if target_dir is not None:
+        cmd += ["--target-dir", str(target_dir)]
+    return executable(cmd, cwd, name, "bench")
+
+
+def cli(cwd=ROOT, target_dir=None):
+    """The release `tendon` binary, built in the workspace at `cwd`."""
+    cmd = ["cargo", "build", "--release", "-p", "tendon-cli"]
+    if target_dir is not None:
+        cmd += ["--target-dir", str(target_dir)]
+    return executable(cmd, cwd, "tendon", "bin")
+
+
+def this_and(rev, build):
+    """`build()` of this checkout and of `rev` (in its worktree, with a target directory of its
+    own): the two paths."""
+    tree = worktree(rev)
+    return [build(ROOT, None), build(tree, tree / "target")]
