@@ -77,18 +77,9 @@ def main():
     a = ap.parse_args()
     if a.rounds < 1:
         sys.exit(f"--rounds must be at least 1, got {a.rounds}")
-    if a.against:
-        if a.binaries:
-            sys.exit("give either --against REV or bench binaries, not both")
-        binaries = builds.this_and(a.against, lambda cwd, target: builds.bench(a.bench, cwd, target))
-        labels = ["this checkout", a.against]
-    else:
-        if len(a.binaries) < 2:
-            sys.exit("give two or more bench binaries, or --against REV")
-        missing = [b for b in a.binaries if not Path(b).is_file()]
-        if missing:
-            sys.exit(f"no such bench binary: {missing[0]}")
-        binaries, labels = a.binaries, a.binaries
+    binaries = builds.chosen(a.binaries, a.against,
+                             lambda cwd, target: builds.bench(a.bench, cwd, target), "bench", 2)
+    labels = ["this checkout", a.against] if a.against else binaries
     args = [a.filter, "--warm-up-time", str(a.warm_up_time),
             "--measurement-time", str(a.measurement_time)]
     # Criterion spends about warm-up + measurement + analysis per function and run.

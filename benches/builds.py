@@ -67,3 +67,20 @@ def this_and(rev, build):
     own): the two paths."""
     tree = worktree(rev)
     return [build(ROOT, None), build(tree, tree / "target")]
+
+
+def chosen(binaries, against, build, what, least=1):
+    """The builds a script compares: `binaries` as given (at least `least` of them, each a file),
+    or with `against` = REV this checkout's and REV's, built by `build(cwd, target_dir)`; exits
+    with one line naming the problem otherwise. `what` names the binaries in that line."""
+    if against:
+        if binaries:
+            sys.exit(f"give either --against REV or {what} binaries, not both")
+        return this_and(against, build)
+    if len(binaries) < least:
+        count = "two" if least == 2 else str(least) if least > 2 else "one"
+        sys.exit(f"give {count} or more {what} binaries, or --against REV")
+    missing = [b for b in binaries if not Path(b).is_file()]
+    if missing:
+        sys.exit(f"no such {what} binary: {missing[0]}")
+    return list(binaries)

@@ -53,15 +53,7 @@ def main():
     a = ap.parse_args()
     if a.runs < 1:
         sys.exit(f"--runs must be at least 1, got {a.runs}")
-    if a.against:
-        if a.binaries:
-            sys.exit("give either --against REV or tendon binaries, not both")
-        a.binaries = builds.this_and(a.against, builds.cli)
-    elif not a.binaries:
-        sys.exit("give one or more tendon binaries, or --against REV")
-    missing = [b for b in a.binaries if not Path(b).is_file()]
-    if missing:
-        sys.exit(f"no such tendon binary: {missing[0]}")
+    a.binaries = builds.chosen(a.binaries, a.against, builds.cli, "tendon")
     tmp = None if a.dir else tempfile.TemporaryDirectory()
     where = a.dir or Path(tmp.name)
     outs = {b: None if a.no_out else where / f"run{i}.mcap" for i, b in enumerate(a.binaries)}
