@@ -12,7 +12,7 @@ round (neighbours in time, so the drift cancels), and the median and range of th
     python3 benches/bench_rounds.py NEW/deps/simulate-HASH OLD/deps/simulate-HASH   # prebuilt
 
 `--against REV` builds the bench of this checkout and of the git revision REV (a worktree and a
-target directory of its own under target/bench-rounds/, kept for the next call: `builds.py`),
+target directory of its own under target/bench-rounds/, kept for the next call: `side_by_side.py`),
 then runs them.
 Each run gets a criterion home of its own, so neither build's saved baseline is the other's.
 Standard library only.
@@ -21,14 +21,13 @@ Standard library only.
 import argparse
 import os
 import re
-import statistics
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
-import builds
+from side_by_side import bench, chosen, spread
 
 UNITS = {"ps": 1e-12, "ns": 1e-9, "µs": 1e-6, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 TIME = re.compile(r"^(\S*)\s+time:\s+\[\S+ \S+ (\S+) (\S+) \S+ \S+\]")
@@ -77,41 +76,42 @@ def main():
     a = ap.parse_args()
     if a.rounds < 1:
         sys.exit(f"--rounds must be at least 1, got {a.rounds}")
-    binaries = builds.chosen(a.binaries, a.against,
-                             lambda cwd, target: builds.bench(a.bench, cwd, target), "bench", 2)
+    binaries = chosen(a.binaries, a.against, lambda cwd, target: bench(a.bench, cwd, target),
+                      "bench", 2)
     labels = ["this checkout", a.against] if a.against else binaries
     args = [a.filter, "--warm-up-time", str(a.warm_up_time),
             "--measurement-time", str(a.measurement_time)]
-    # Criterion spends about warm-up + measurement + analysis per function and run.
-    first = run(binaries[0], args, Path(tempfile.mkdtemp()))
-    per_run = a.warm_up_time + a.measurement_time + 1.0
-    cost = a.rounds * len(binaries) * len(first) * per_run
-    print(f"{len(first)} function(s) matching {a.filter!r}, {len(binaries)} builds, {a.rounds} rounds:"
-          f" about {cost / 60:.1f} min", flush=True)
-    times = {b: {f: [] for f in first} for b in binaries}
-    homes = {b: Path(tempfile.mkdtemp()) for b in binaries}
-    start = time.monotonic()
-    for r in range(a.rounds):
-        order = binaries if r % 2 == 0 else binaries[::-1]
-        for b in order:
-            got = run(b, args, homes[b])
-            for f in first:
-                if f not in got:
-                    sys.exit(f"{b}: no result for {f} (the builds' functions differ)")
-                times[b][f].append(got[f])
-        last = ", ".join(f"{fmt(times[b][f][-1])}" for f in first for b in binaries)
-        print(f"round {r + 1}/{a.rounds} ({time.monotonic() - start:.0f} s): {last}", flush=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        # A first run, not counted: it warms the machine up and names the functions.
+        first = run(binaries[0], args, Path(tmp) / "first")
+        # Criterion spends about warm-up + measurement + analysis per function and run.
+        per_run = a.warm_up_time + a.measurement_time + 1.0
+        cost = a.rounds * len(binaries) * len(first) * per_run
+        print(f"{len(first)} function(s) matching {a.filter!r}, {len(binaries)} builds,"
+              f" {a.rounds} rounds: about {cost / 60:.1f} min", flush=True)
+        times = {b: {f: [] for f in first} for b in binaries}
+        homes = {b: Path(tmp) / f"build{i}" for i, b in enumerate(binaries)}
+        start = time.monotonic()
+        for r in range(a.rounds):
+            order = binaries if r % 2 == 0 else binaries[::-1]
+            for b in order:
+                got = run(b, args, homes[b])
+                for f in first:
+                    if f not in got:
+                        sys.exit(f"{b}: no result for {f} (the builds' functions differ)")
+                    times[b][f].append(got[f])
+            last = ", ".join(f"{fmt(times[b][f][-1])}" for f in first for b in binaries)
+            print(f"round {r + 1}/{a.rounds} ({time.monotonic() - start:.0f} s): {last}", flush=True)
     base = binaries[-1]
     for f in first:
         print(f"\n{f}, {a.rounds} alternating rounds "
               f"(--warm-up-time {a.warm_up_time} --measurement-time {a.measurement_time})")
         for b, label in zip(binaries, labels):
             t = times[b][f]
-            print(f"  {label}: median {fmt(statistics.median(t))} ({fmt(min(t))}-{fmt(max(t))})")
+            print(f"  {label}: {spread(t, fmt)}")
         for b, label in zip(binaries[:-1], labels[:-1]):
             ratios = [x / y for x, y in zip(times[b][f], times[base][f])]
-            print(f"  {label} / {labels[-1]}, round by round: median {statistics.median(ratios):.3f}"
-                  f" ({min(ratios):.3f}-{max(ratios):.3f}); "
+            print(f"  {label} / {labels[-1]}, round by round: {spread(ratios)}; "
                   + " ".join(f"{q:.2f}" for q in ratios))
 
 

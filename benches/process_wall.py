@@ -11,7 +11,7 @@ the truth about the whole process). With several builds, the ratios to the last 
 medians, and run by run (neighbours in time, so that a drift of the machine's speed cancels more).
 
     python3 benches/process_wall.py target/release/tendon OTHER/tendon --runs 15
-    python3 benches/process_wall.py --against 28de43c --runs 15   # builds both (builds.py)
+    python3 benches/process_wall.py --against 28de43c --runs 15   # builds both (side_by_side.py)
 
 Every run writes over the same output file, as a user's rerun does. Standard library only.
 """
@@ -25,7 +25,7 @@ import tempfile
 import time
 from pathlib import Path
 
-import builds
+from side_by_side import chosen, cli, spread
 
 
 def run(binary, duration, out, extra=()):
@@ -53,7 +53,7 @@ def main():
     a = ap.parse_args()
     if a.runs < 1:
         sys.exit(f"--runs must be at least 1, got {a.runs}")
-    a.binaries = builds.chosen(a.binaries, a.against, builds.cli, "tendon")
+    a.binaries = chosen(a.binaries, a.against, cli, "tendon")
     tmp = None if a.dir else tempfile.TemporaryDirectory()
     where = a.dir or Path(tmp.name)
     outs = {b: None if a.no_out else where / f"run{i}.mcap" for i, b in enumerate(a.binaries)}
@@ -81,9 +81,9 @@ def main():
               f"min {1e3 * min(walls):.1f} ms (real-time factor {a.duration / min(walls):.1f})\n"
               f"  real-time factor, best of 3 in {len(groups)} groups of 3 runs: "
               f"min / median / max {best3}\n"
-              f"  loop wall: {spread(loops, 1e3, '.1f', ' ms')}\n"
-              f"  process / loop wall: {spread(over_loop)}\n"
-              f"  summary real_time_factor / (duration / process wall): {spread(honest)}")
+              f"  loop wall: {figure(loops, lambda v: f'{1e3 * v:.1f} ms')}\n"
+              f"  process / loop wall: {figure(over_loop)}\n"
+              f"  summary real_time_factor / (duration / process wall): {figure(honest)}")
     if len(a.binaries) > 1:
         last = a.binaries[-1]
         base = statistics.median([w for w, _ in runs[last]])
@@ -91,20 +91,24 @@ def main():
             m = statistics.median([w for w, _ in runs[b]])
             print(f"median process wall {b} / {last}: {m / base:.2f}")
             # Run by run (neighbours in time, so a drift in the machine's speed cancels more).
-            for what, key in (("process wall", None), ("loop wall", "loop_wall_s")):
-                r = [(x[1].get(key) / y[1].get(key)
-                      if x[1].get(key) and y[1].get(key) else None) if key else x[0] / y[0]
-                     for x, y in zip(runs[b], runs[last])]
-                print(f"  {what} {b} / {last}, run by run: {spread(r)}")
+            pairs = list(zip(runs[b], runs[last]))
+            walls = [x[0] / y[0] for x, y in pairs]
+            loops = [ratio(x[1].get("loop_wall_s"), y[1].get("loop_wall_s")) for x, y in pairs]
+            print(f"  process wall {b} / {last}, run by run: {figure(walls)}")
+            print(f"  loop wall {b} / {last}, run by run: {figure(loops)}")
 
 
-def spread(values, scale=1.0, spec=".3f", unit=""):
-    """`median M (min-max)` of `values`, or why there is none (a build without the key)."""
+def ratio(x, y):
+    """x / y, or None when either is missing."""
+    return x / y if x is not None and y else None
+
+
+def figure(values, show=lambda v: f"{v:.3f}"):
+    """The spread of `values`, or why there is none (a build without the figure)."""
     if any(v is None for v in values):
         return "not in the summary (a build before issue 15)"
-    v = [x * scale for x in values]
-    return (f"median {statistics.median(v):{spec}}{unit} "
-            f"({min(v):{spec}}-{max(v):{spec}}{unit})")
+    return spread(values, show)
+
 
 if __name__ == "__main__":
     main()

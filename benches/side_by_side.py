@@ -1,9 +1,11 @@
-"""Builds of this checkout and of another git revision, for the side-by-side scripts
-(`bench_rounds.py`, `process_wall.py`): a worktree of the revision under target/bench-rounds/
-(made once and reused), and cargo's own report of the executable it built. Standard library only.
+"""What the side-by-side scripts (`bench_rounds.py`, `process_wall.py`) share: the builds they
+compare (given binaries, or this checkout and another git revision, built in a worktree of the
+revision under target/bench-rounds/ that is made once and reused, cargo reporting the executable)
+and the spread of a figure they print. Standard library only.
 """
 
 import json
+import statistics
 import subprocess
 import sys
 from pathlib import Path
@@ -78,9 +80,14 @@ def chosen(binaries, against, build, what, least=1):
             sys.exit(f"give either --against REV or {what} binaries, not both")
         return this_and(against, build)
     if len(binaries) < least:
-        count = "two" if least == 2 else str(least) if least > 2 else "one"
+        count = {1: "one", 2: "two"}.get(least, str(least))
         sys.exit(f"give {count} or more {what} binaries, or --against REV")
     missing = [b for b in binaries if not Path(b).is_file()]
     if missing:
         sys.exit(f"no such {what} binary: {missing[0]}")
     return list(binaries)
+
+
+def spread(values, show=lambda v: f"{v:.3f}"):
+    """`median M (min-max)` of `values`, each shown by `show`."""
+    return f"median {show(statistics.median(values))} ({show(min(values))}-{show(max(values))})"
