@@ -13,6 +13,11 @@ mod values;
 use clap::{Parser, Subcommand};
 use failure::CliError;
 
+/// mimalloc instead of the system allocator: a simulation's records (small vectors, every
+/// control step) then cost far fewer page faults (benches/README.md, "The allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Analysis and synthesis of open-ended tendon routings.
 #[derive(Debug, Parser)]
 #[command(name = "tendon", version, about, long_about = None)]
