@@ -16,6 +16,11 @@ mod synth;
 
 use pyo3::prelude::*;
 
+/// mimalloc for the extension's own (Rust) allocations, as in the `tendon` binary: a simulation's
+/// records then cost far fewer page faults (benches/README.md, "The allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// The compiled module `tendon._tendon`; the package `tendon` re-exports it.
 #[pymodule]
 fn _tendon(m: &Bound<'_, PyModule>) -> PyResult<()> {
