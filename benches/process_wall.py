@@ -6,8 +6,9 @@ alternating run by run (so that a drift in the machine's speed hits them alike),
 build: the process wall time (as the caller waits for it: start, setup, loop, log, exit), the
 real-time factor of the best run and the best of 3 for each group of 3 runs (the issue's
 acceptance measure), the loop's wall (`loop_wall_s` of the summary), the process wall over the
-loop's wall and the summary's `real_time_factor` over D / process wall (1 when the summary tells
-the truth about the whole process). With several builds, the ratios to the last one: of the
+loop's wall, the summary's `real_time_factor` over D / process wall (1 when the summary tells
+the truth about the whole process) and the minor page faults of each process (a cost that no
+instruction count shows: benches/README.md, "The allocator"). With several builds, the ratios to the last one: of the
 medians, and run by run (neighbours in time, so that a drift of the machine's speed cancels more).
 
     python3 benches/process_wall.py target/release/tendon OTHER/tendon --runs 15
@@ -18,6 +19,7 @@ Every run writes over the same output file, as a user's rerun does. Standard lib
 
 import argparse
 import json
+import resource
 import statistics
 import subprocess
 import sys
@@ -29,16 +31,18 @@ from side_by_side import chosen, cli, spread
 
 
 def run(binary, duration, out, extra=()):
-    """One fresh process: (process wall s, its JSON summary)."""
+    """One fresh process: (process wall s, its JSON summary, its minor page faults)."""
     cmd = [binary, "simulate", "--duration", str(duration), "--json", "--quiet", *extra]
     if out is not None:
         cmd += ["--out", str(out)]
+    faults = resource.getrusage(resource.RUSAGE_CHILDREN).ru_minflt
     t0 = time.perf_counter()
     p = subprocess.run(cmd, capture_output=True, text=True)
     wall = time.perf_counter() - t0
+    faults = resource.getrusage(resource.RUSAGE_CHILDREN).ru_minflt - faults
     if p.returncode != 0:
         sys.exit(f"{' '.join(cmd)}: exit {p.returncode}: {p.stderr.strip()}")
-    return wall, json.loads(p.stdout)
+    return wall, json.loads(p.stdout), faults
 
 
 def main():
@@ -67,12 +71,12 @@ def main():
     print(f"{a.runs} alternating runs of `simulate --duration {a.duration}"
           f"{'' if a.no_out else ' --out FILE'}{' ' + a.extra if a.extra else ''}` per build")
     for b in a.binaries:
-        walls = [w for w, _ in runs[b]]
+        walls = [w for w, _, _ in runs[b]]
         # Builds before issue 15 have no `loop_wall_s` (and timed only the loop).
-        loops = [s.get("loop_wall_s") for _, s in runs[b]]
+        loops = [s.get("loop_wall_s") for _, s, _ in runs[b]]
         over_loop = [w / l if l else None for w, l in zip(walls, loops)]
         honest = [s["real_time_factor"] / (a.duration / w) if "real_time_factor" in s else None
-                  for w, s in runs[b]]
+                  for w, s, _ in runs[b]]
         # The acceptance's measure: the best of 3 fresh processes, for each group of 3 runs.
         groups = [a.duration / min(walls[i:i + 3]) for i in range(0, len(walls) - 2, 3)]
         best3 = (f"{min(groups):.1f} / {statistics.median(groups):.1f} / {max(groups):.1f}"
@@ -83,12 +87,13 @@ def main():
               f"min / median / max {best3}\n"
               f"  loop wall: {figure(loops, lambda v: f'{1e3 * v:.1f} ms')}\n"
               f"  process / loop wall: {figure(over_loop)}\n"
-              f"  summary real_time_factor / (duration / process wall): {figure(honest)}")
+              f"  summary real_time_factor / (duration / process wall): {figure(honest)}\n"
+              f"  minor page faults: {spread([f for _, _, f in runs[b]], lambda v: f'{v:.0f}')}")
     if len(a.binaries) > 1:
         last = a.binaries[-1]
-        base = statistics.median([w for w, _ in runs[last]])
+        base = statistics.median([w for w, _, _ in runs[last]])
         for b in a.binaries[:-1]:
-            m = statistics.median([w for w, _ in runs[b]])
+            m = statistics.median([w for w, _, _ in runs[b]])
             print(f"median process wall {b} / {last}: {m / base:.2f}")
             # Run by run (neighbours in time, so a drift in the machine's speed cancels more).
             pairs = list(zip(runs[b], runs[last]))

@@ -101,6 +101,23 @@ def test_process_wall_reads_old_and_new_summaries(tmp_path):
     assert "process wall " + str(new) + " / " + str(old) + ", run by run: median" in out
 
 
+def test_process_wall_counts_each_process_page_faults(tmp_path):
+    """The faults are the child's own: a stand-in that touches 64 MB more shows about 16 k
+    more minor page faults than one that does not."""
+    summary = '{"loop_wall_s": 0.001, "real_time_factor": 2000.0}'
+    lean = fake_tendon(tmp_path, "lean", summary)
+    heavy = tmp_path / "heavy"
+    heavy.write_text(f"#!{sys.executable}\nb = bytearray(64 << 20)\nprint('{summary}')\n")
+    heavy.chmod(heavy.stat().st_mode | stat.S_IXUSR)
+    p = subprocess.run([sys.executable, str(BENCHES / "process_wall.py"), str(heavy), str(lean),
+                        "--runs", "2", "--no-out"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    faults = [int(line.split("median ")[1].split()[0]) for line in p.stdout.splitlines()
+              if "minor page faults" in line]
+    assert len(faults) == 2
+    assert faults[0] - faults[1] > 12_000, faults
+
+
 @pytest.mark.parametrize("args, message", [
     ([], "give one or more tendon binaries"),
     (["/no/such/tendon"], "no such tendon binary: /no/such/tendon"),
