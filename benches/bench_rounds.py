@@ -30,7 +30,9 @@ from pathlib import Path
 from side_by_side import bench, chosen, spread
 
 UNITS = {"ps": 1e-12, "ns": 1e-9, "µs": 1e-6, "us": 1e-6, "ms": 1e-3, "s": 1.0}
-TIME = re.compile(r"^(\S*)\s+time:\s+\[\S+ \S+ (\S+) (\S+) \S+ \S+\]")
+# A function's name may hold spaces (`canonical/workspace n=3 m=4`); criterion prints it before
+# `time:` on the same line, or alone on the line before when it is long.
+TIME = re.compile(r"^(.*?)\s*time:\s+\[\S+ \S+ (\S+) (\S+) \S+ \S+\]")
 
 
 def run(binary, args, home):
@@ -44,13 +46,13 @@ def run(binary, args, home):
     for line in p.stdout.splitlines():
         m = TIME.match(line)
         if m:
-            name = m.group(1) or name
+            name = m.group(1).strip() or name
             unit = UNITS.get(m.group(3))
             if name is None or unit is None:
                 sys.exit(f"{binary}: cannot read the line {line!r}")
             out[name] = float(m.group(2)) * unit
         elif line and not line[0].isspace() and not line.startswith(("Benchmarking", "Found")):
-            name = line.split()[0]
+            name = line.strip()
     if not out:
         sys.exit(f"{' '.join(cmd)}: no bench function matched")
     return out

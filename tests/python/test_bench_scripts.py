@@ -54,6 +54,31 @@ def test_ratios_round_by_round(tmp_path):
     assert calls == ["new", "new", "old", "old", "new", "new", "old"]
 
 
+def test_names_with_spaces_stay_apart(tmp_path):
+    """Functions named with spaces (the canonical bench's `workspace n=3 m=4`), on the time's
+    line or the line before, are read as whole names: no two of them merge."""
+    lines = [
+        "Warning: Unable to complete 100 samples in 1.0s.",
+        "canonical/workspace n=3 m=4",
+        "                        time:   [1.0 µs 1.0 µs 1.0 µs]",
+        "canonical/workspace n=4 m=8",
+        "                        time:   [3.0 µs 3.0 µs 3.0 µs]",
+        "c/w n=3 m=6             time:   [2.0 µs 2.0 µs 2.0 µs]",
+    ]
+    new = fake_bench(tmp_path, "new", lines)
+    old = fake_bench(tmp_path, "old", [line.replace(" µs", " ns") for line in lines])
+    p = run(new, old, "--rounds", 1)
+    assert p.returncode == 0, p.stderr
+    out = p.stdout
+    assert "3 function(s)" in out
+    for name, median in [("canonical/workspace n=3 m=4", "1 µs"),
+                         ("canonical/workspace n=4 m=8", "3 µs"),
+                         ("c/w n=3 m=6", "2 µs")]:
+        assert f"{name}, 1 alternating rounds" in out
+        block = out.split(f"{name}, 1 alternating rounds")[1]
+        assert f"median {median}" in block.splitlines()[1]
+
+
 @pytest.mark.parametrize("with_binaries, args, message", [
     (True, ["--rounds", "0"], "--rounds must be at least 1"),
     (False, [], "give two or more bench binaries"),
