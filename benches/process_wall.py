@@ -8,8 +8,9 @@ real-time factor of the best run and the best of 3 for each group of 3 runs (the
 acceptance measure), the loop's wall (`loop_wall_s` of the summary), the process wall over the
 loop's wall, the summary's `real_time_factor` over D / process wall (1 when the summary tells
 the truth about the whole process) and the minor page faults of each process (a cost that no
-instruction count shows: benches/README.md, "The allocator"). With several builds, the ratios to the last one: of the
-medians, and run by run (neighbours in time, so that a drift of the machine's speed cancels more).
+instruction count shows: benches/README.md, "The allocator"). With several builds, the ratios to
+the last one: of the medians, and run by run (neighbours in time, so that a drift of the
+machine's speed cancels more).
 
     python3 benches/process_wall.py target/release/tendon OTHER/tendon --runs 15
     python3 benches/process_wall.py --against 28de43c --runs 15   # builds both (side_by_side.py)
