@@ -102,7 +102,7 @@ def main():
                     if f not in got:
                         sys.exit(f"{b}: no result for {f} (the builds' functions differ)")
                     times[b][f].append(got[f])
-            last = ", ".join(f"{fmt(times[b][f][-1])}" for f in first for b in binaries)
+            last = ", ".join(fmt(times[b][f][-1]) for f in first for b in binaries)
             print(f"round {r + 1}/{a.rounds} ({time.monotonic() - start:.0f} s): {last}", flush=True)
     base = binaries[-1]
     for f in first:

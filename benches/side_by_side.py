@@ -30,9 +30,12 @@ def worktree(rev):
     return tree
 
 
-def executable(cmd, cwd, name, kind):
-    """Runs the cargo build `cmd` (with `--message-format=json`) in `cwd`: the path of the
-    executable of target `name` of kind `kind` ("bench" or "bin")."""
+def executable(cmd, cwd, target_dir, name, kind):
+    """Runs the cargo build `cmd` (with `--message-format=json`, and `--target-dir` when
+    `target_dir` is given) in `cwd`: the path of the executable of target `name` of kind `kind`
+    ("bench" or "bin")."""
+    if target_dir is not None:
+        cmd = [*cmd, "--target-dir", str(target_dir)]
     print(f"building `{name}` in {cwd} ...", flush=True)
     p = subprocess.run([*cmd, "--message-format=json"], cwd=cwd, capture_output=True, text=True)
     if p.returncode != 0:
@@ -50,18 +53,14 @@ def executable(cmd, cwd, name, kind):
 
 def bench(name, cwd=ROOT, target_dir=None):
     """The criterion bench binary `name`, built in the workspace at `cwd`."""
-    cmd = ["cargo", "bench", "--bench", name, "--no-run"]
-    if target_dir is not None:
-        cmd += ["--target-dir", str(target_dir)]
-    return executable(cmd, cwd, name, "bench")
+    return executable(["cargo", "bench", "--bench", name, "--no-run"], cwd, target_dir, name,
+                      "bench")
 
 
 def cli(cwd=ROOT, target_dir=None):
     """The release `tendon` binary, built in the workspace at `cwd`."""
-    cmd = ["cargo", "build", "--release", "-p", "tendon-cli"]
-    if target_dir is not None:
-        cmd += ["--target-dir", str(target_dir)]
-    return executable(cmd, cwd, "tendon", "bin")
+    return executable(["cargo", "build", "--release", "-p", "tendon-cli"], cwd, target_dir,
+                      "tendon", "bin")
 
 
 def this_and(rev, build):

@@ -200,7 +200,7 @@ type Block = [[f64; 6]; 6];
 /// The storage of the row-major n × n matrix `a` from block (`bi`, `bj`)'s first entry through
 /// its last (row r of the block at `r * n`): one bounds check for the six rows.
 #[inline(always)]
-pub fn block_rows(a: &[f64], n: usize, bi: usize, bj: usize) -> &[f64] {
+fn block_rows(a: &[f64], n: usize, bi: usize, bj: usize) -> &[f64] {
     &a[BLOCK * bi * n + BLOCK * bj..][..(BLOCK - 1) * n + BLOCK]
 }
 
