@@ -204,7 +204,8 @@ fn block_rows(a: &[f64], n: usize, bi: usize, bj: usize) -> &[f64] {
     &a[BLOCK * bi * n + BLOCK * bj..][..(BLOCK - 1) * n + BLOCK]
 }
 
-/// [`block_rows`], mutable (to write or add to the block).
+/// The storage of the row-major n × n matrix `a` from block (`bi`, `bj`)'s first entry through
+/// its last, mutable (to write or add to the block): row r of the block at `r * n`.
 #[inline(always)]
 pub fn block_rows_mut(a: &mut [f64], n: usize, bi: usize, bj: usize) -> &mut [f64] {
     &mut a[BLOCK * bi * n + BLOCK * bj..][..(BLOCK - 1) * n + BLOCK]
