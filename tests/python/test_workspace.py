@@ -258,6 +258,27 @@ def test_capacity_and_reachability_agree_with_an_lp_on_random_instances():
     assert reach.any() and not reach.all()
 
 
+def test_blocked_directions_are_those_no_pull_drives():
+    """The batch's blocked mask against scipy's HiGHS: A^T f = +-e_j, f >= 0 infeasible."""
+    rng = np.random.default_rng(11)
+    mats = rng.uniform(-1.0, 1.0, size=(60, 5, 4))
+    mats[::4, :, 2] = np.abs(mats[::4, :, 2])  # joint 2 cannot be driven negative there
+    mats[1::7] = rng.uniform(-1.0, 1.0, size=(len(mats[1::7]), 5, 4)) * [1, 1, 1, 0.0]
+    res = tendon._tendon.analyze_poses(mats)
+    mask = np.asarray(res["blocked"])
+    assert mask.shape == (60, 4, 2) and mask.dtype == bool
+    for p, a in enumerate(mats):
+        for j in range(4):
+            for side, sign in ((0, 1.0), (1, -1.0)):
+                tau = np.zeros(4)
+                tau[j] = sign
+                lp = linprog(np.zeros(5), A_eq=a.T, b_eq=tau, bounds=[(0, None)] * 5, method="highs")
+                assert mask[p, j, side] == (lp.status == 2), (p, j, sign, lp.status)
+    feasible = np.asarray(res["feasible"])
+    np.testing.assert_array_equal(feasible, ~mask.any(axis=(1, 2)))
+    assert feasible.any() and not feasible.all()
+
+
 # ---- equality-coupled joints ----
 
 
@@ -396,6 +417,15 @@ def test_to_json_and_the_jsonl_round_trip_through_the_cli(finger, tmp_path, tend
     for key in ("matrix", "q", "joint_names", "tendon_names", "f_min", "f_max", "required"):
         assert key in first, key
     np.testing.assert_array_equal(first["matrix"], rep.matrices[0])
+    # the blocked directions: in the lines, and as `tendon check --batch` finds them per pose
+    assert [json.loads(line)["blocked"] for line in lines] == rep.blocked
+    assert any(rep.blocked) and all(bool(b) != f for b, f in zip(rep.blocked, rep.feasible))
+    check = subprocess.run(
+        [tendon_bin, "check", "--batch", str(path)], capture_output=True, text=True
+    )
+    assert check.returncode in (0, 1), check.stderr
+    per_pose = [json.loads(line) for line in check.stdout.splitlines()][:120]
+    assert [r["blocked"] for r in per_pose] == rep.blocked
     out = subprocess.run(
         [tendon_bin, "workspace", str(path), "--out", str(tmp_path / "cli")],
         capture_output=True,

@@ -157,7 +157,14 @@ proptest! {
             let s: f64 = (0..m).map(|j| hat.get(j, i) * h[j]).sum();
             prop_assert!(s.abs() <= 1e-9);
         }
-        prop_assert!(h.iter().all(|&x| x >= fast.margin - 1e-12 && x <= 1.0 + 1e-12));
+        // to the simplex's feasibility tolerance (a vertex at margin 0 may carry round-off of
+        // a few 1e-12 in h, as at n = 6, m = 10 in the regressions file)
+        prop_assert!(
+            h.iter().all(|&x| x >= fast.margin - 1e-9 && x <= 1.0 + 1e-9),
+            "h = {:?}, margin {}",
+            h,
+            fast.margin
+        );
     }
 
     /// Capacities and bounded reachability by the simplex equal clarabel's (1e-6 relative to the

@@ -7,7 +7,7 @@ use numpy::ndarray::{Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PyString};
 use tendon_core::progress::NoProgress;
 use tendon_core::workspace::{BatchOptions, ForceBounds, PoseStack, analyze_batch, bin_means};
 use tendon_io::workspace::{heatmap_file_name, heatmap_svg};
@@ -50,8 +50,8 @@ fn pairs_array<'py>(py: Python<'py>, rows: &[[f64; 2]]) -> Bound<'py, PyAny> {
 ///
 /// Returns a dict of numpy arrays: "feasible" (P,) bool, "rank" (P,) int64, "margin", "ud1",
 /// "sigma_min" (P,) float64, "reason" (list of str or None: "too_few_tendons",
-/// "one_way_joint", "synergetic", "limited", the kinds of `tendon check`), "blocked" (list of
-/// lists of [joint, sign]: joint directions no f >= 0 drives), "capacity" ((P, n, 2) N·m or
+/// "one_way_joint", "synergetic", "limited", the kinds of `tendon check`), "blocked" ((P, n, 2)
+/// bool: [p, j, 0] when no f >= 0 drives +tau_j at pose p, [p, j, 1] for -tau_j), "capacity" ((P, n, 2) N·m or
 /// None: [:, :, 0] the largest +tau_j, [:, :, 1] the largest -tau_j magnitude, every other joint
 /// torque zero, f_min <= f <= f_max), "reachable" ((P, R) bool or None) and "summary" (dict:
 /// poses, n, m, threads, feasible_fraction, direction_fraction (n, 2), ud1_mean, ud1_min,
@@ -125,18 +125,24 @@ fn analyze_poses<'py>(
         "sigma_min",
         PyArray1::from_vec(py, floats(&|k| poses[k].sigma_min)),
     )?;
-    let reasons: Vec<Option<&str>> = poses.iter().map(|r| r.reason.map(|k| k.as_str())).collect();
-    out.set_item("reason", PyList::new(py, reasons)?)?;
-    let blocked: Vec<Vec<[i64; 2]>> = poses
+    // One interned Python string per kind of reason, shared by the poses.
+    let reasons: Vec<Bound<'py, PyAny>> = poses
         .iter()
-        .map(|r| {
-            r.blocked
-                .iter()
-                .map(|&(j, s)| [j as i64, i64::from(s)])
-                .collect()
+        .map(|r| match r.reason {
+            Some(k) => PyString::intern(py, k.as_str()).into_any(),
+            None => py.None().into_bound(py),
         })
         .collect();
-    out.set_item("blocked", blocked)?;
+    out.set_item("reason", PyList::new(py, reasons)?)?;
+    // A mask, not P lists: lists are tracked by Python's garbage collector, whose passes over
+    // P fresh lists cost more than the analysis of small poses.
+    let mut mask = Array3::from_elem((p, n, 2), false);
+    for (k, r) in poses.iter().enumerate() {
+        for &(j, s) in &r.blocked {
+            mask[(k, j, usize::from(s < 0))] = true;
+        }
+    }
+    out.set_item("blocked", mask.into_pyarray(py))?;
     if options.bounds.is_some() {
         let mut flat: Vec<f64> = Vec::with_capacity(p * n * 2);
         for r in poses {

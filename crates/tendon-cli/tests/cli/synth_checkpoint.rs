@@ -105,7 +105,12 @@ fn killed_runs_resume_to_the_uninterrupted_report() {
     let whole = started.elapsed();
     let expected = report_files(&reference);
     let mut resumed_some = false;
-    for seed in [1u64, 7, 42] {
+    // Three seeds always; more (up to ten) until a kill has landed in Step 5, which a loaded
+    // machine's timing can make all three miss.
+    for seed in [1u64, 7, 42, 3, 5, 9, 11, 13, 17, 19] {
+        if seed == 3 && resumed_some {
+            break;
+        }
         let mut moments = Moments(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
         let out = dir.join(format!("out-{seed}"));
         let checkpoint = dir.join(format!("run-{seed}.checkpoint"));

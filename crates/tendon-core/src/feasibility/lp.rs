@@ -189,7 +189,12 @@ pub fn margin_closed_form(a: &StructureMatrix) -> Option<Margin> {
     if m != n + 1 {
         return None;
     }
-    let h = crate::linalg::cofactor_null_vector(&a.to_rows())?;
+    let h = crate::linalg::cofactor_null_vector_flat(a.as_slice(), n)?;
+    margin_of_cofactors(&h)
+}
+
+/// [`margin_closed_form`] from the cofactor vector `h` of the matrix.
+fn margin_of_cofactors(h: &[f64]) -> Option<Margin> {
     let top = h.iter().fold(0.0f64, |t, x| t.max(x.abs()));
     let lead = h.iter().copied().find(|x| x.abs() == top)?;
     let h: Vec<f64> = h.iter().map(|x| x / lead).collect();
@@ -202,9 +207,28 @@ pub fn margin_closed_form(a: &StructureMatrix) -> Option<Margin> {
     } else {
         Margin {
             margin: 0.0,
-            null_vector: vec![0.0; m],
+            null_vector: vec![0.0; h.len()],
         }
     })
+}
+
+/// Rank and margin of `a` (the equilibrated `Â` of a verdict), with the cofactor vector when
+/// it decided them: at m = n + 1 the cofactors give the margin ([`margin_closed_form`]) and,
+/// when [`crate::linalg::cofactors_prove_full_rank`], rank n without the SVD (the rule's
+/// answer, proven); otherwise rank by SVD ([`numerical_rank`]'s rule) and [`margin`] at full
+/// rank (0 below it).
+pub(crate) fn rank_and_margin(a: &StructureMatrix) -> Result<(usize, f64, Option<Vec<f64>>)> {
+    let (m, n) = (a.m(), a.n());
+    if m == n + 1
+        && let Some(h) = crate::linalg::cofactor_null_vector_flat(a.as_slice(), n)
+        && crate::linalg::cofactors_prove_full_rank(a.as_slice(), n, &h)
+        && let Some(mg) = margin_of_cofactors(&h)
+    {
+        return Ok((n, mg.margin, Some(h)));
+    }
+    let rank = rank_as_given(a);
+    let margin = if rank == n { margin(a)?.margin } else { 0.0 };
+    Ok((rank, margin, None))
 }
 
 /// The margin LP by the dense simplex; `None` when it ends other than optimal (impossible in

@@ -174,6 +174,9 @@ pub struct Verdict {
     pub scaled: Scaled,
     /// How the verdict was reached.
     pub method: Method,
+    /// The cofactor vector of `Â` (m = n + 1) when it decided rank and margin, for callers
+    /// that need the null line of `Âᵀ` again ([`crate::workspace`]'s blocked directions).
+    pub(crate) cofactors: Option<Vec<f64>>,
 }
 
 /// [`Verdict`] of `a`: the exact paths when `Â` is a sign matrix (n ≤ 5 by the table, larger n
@@ -183,6 +186,7 @@ pub fn verdict(a: &StructureMatrix) -> Result<Verdict> {
     let scaled = Scaled::new(a);
     let hat = &scaled.hat;
     let mut exact = None;
+    let mut cofactors = None;
     if hat.is_normalized() {
         let na = hat.to_normalized()?;
         match exact_certificate(&na) {
@@ -201,12 +205,8 @@ pub fn verdict(a: &StructureMatrix) -> Result<Verdict> {
             (feasible, rank, margin, method)
         }
         None => {
-            let rank = lp::rank_as_given(hat);
-            let margin = if rank == n {
-                lp::margin(hat)?.margin
-            } else {
-                0.0
-            };
+            let (rank, margin, h) = lp::rank_and_margin(hat)?;
+            cofactors = h;
             (
                 margin > lp::MARGIN_TOL && rank == n,
                 rank,
@@ -223,6 +223,7 @@ pub fn verdict(a: &StructureMatrix) -> Result<Verdict> {
         reason,
         scaled,
         method,
+        cofactors,
     })
 }
 

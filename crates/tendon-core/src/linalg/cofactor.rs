@@ -12,34 +12,72 @@ pub const MAX_COFACTOR_JOINTS: usize = 8;
 /// [`MAX_COFACTOR_JOINTS`]), or `None` for other shapes or when `‖h‖∞` is at most `1e-10`
 /// times the largest Hadamard bound `Π_{j≠k} ‖a_j‖₂` (rank < n up to round-off).
 pub fn cofactor_null_vector(rows: &[Vec<f64>]) -> Option<Vec<f64>> {
-    let m = rows.len();
     let n = rows.first()?.len();
-    if n == 0 || m != n + 1 || n > MAX_COFACTOR_JOINTS || rows.iter().any(|r| r.len() != n) {
+    if rows.iter().any(|r| r.len() != n) {
         return None;
     }
-    let norms: Vec<f64> = rows
-        .iter()
-        .map(|r| r.iter().map(|x| x * x).sum::<f64>().sqrt())
-        .collect();
+    let flat: Vec<f64> = rows.concat();
+    cofactor_null_vector_flat(&flat, n)
+}
+
+/// [`cofactor_null_vector`] of the row-major entries `data` of an (n + 1) × n matrix.
+pub fn cofactor_null_vector_flat(data: &[f64], n: usize) -> Option<Vec<f64>> {
+    if n == 0 || n > MAX_COFACTOR_JOINTS || data.len() != (n + 1) * n {
+        return None;
+    }
+    let m = n + 1;
+    let row = |j: usize| &data[j * n..(j + 1) * n];
+    let mut norms = [0.0f64; MAX_COFACTOR_JOINTS + 1];
+    for (j, norm) in norms.iter_mut().enumerate().take(m) {
+        *norm = row(j).iter().map(|x| x * x).sum::<f64>().sqrt();
+    }
     let mut scale = 0.0f64;
     let mut h = Vec::with_capacity(m);
-    let mut work = vec![0.0; n * n];
+    let mut work = [0.0f64; MAX_COFACTOR_JOINTS * MAX_COFACTOR_JOINTS];
+    let work = &mut work[..n * n];
     for k in 0..m {
         let mut bound = 1.0;
         let mut r = 0;
-        for (j, row) in rows.iter().enumerate() {
+        for (j, &norm) in norms.iter().enumerate().take(m) {
             if j != k {
-                work[r * n..(r + 1) * n].copy_from_slice(row);
-                bound *= norms[j];
+                work[r * n..(r + 1) * n].copy_from_slice(row(j));
+                bound *= norm;
                 r += 1;
             }
         }
         scale = scale.max(bound);
-        let det = determinant(&mut work, n);
+        let det = determinant(work, n);
         h.push(if k % 2 == 0 { det } else { -det });
     }
     let top = h.iter().fold(0.0f64, |t, x| t.max(x.abs()));
     (top > 1e-10 * scale).then_some(h)
+}
+
+/// Whether the cofactors `h` ([`cofactor_null_vector_flat`]) of the (n + 1) × n row-major
+/// `data` prove rank n under the rule of [`super::rank`] (σ_n above
+/// [`super::rank_tolerance`]) without an SVD: σ_n(A) ≥ σ_n(A₋ₖ) (a row more never lowers the
+/// smallest singular value) ≥ |det A₋ₖ| / ‖A₋ₖ‖_F^{n−1} (as |det B| = Π σ_i(B) ≤ σ_n(B)
+/// σ_1(B)^{n−1}), while σ_max ≤ ‖A‖_F. The bound must clear twice the tolerance, so that an
+/// SVD's round-off (about 1e-15 σ_max) cannot take its σ_n below it. `false` says nothing.
+pub fn cofactors_prove_full_rank(data: &[f64], n: usize, h: &[f64]) -> bool {
+    let m = n + 1;
+    if n == 0 || data.len() != m * n || h.len() != m {
+        return false;
+    }
+    let sq: Vec<f64> = (0..m)
+        .map(|j| data[j * n..(j + 1) * n].iter().map(|x| x * x).sum())
+        .collect();
+    let total: f64 = sq.iter().sum();
+    let tol = super::rank_tolerance(m, n, total.sqrt());
+    (0..m).any(|k| {
+        // summed without row k, not `total − sq[k]` (cancellation could shrink it)
+        let frob = (0..m)
+            .filter(|&j| j != k)
+            .map(|j| sq[j])
+            .sum::<f64>()
+            .sqrt();
+        frob > 0.0 && h[k].abs() / frob.powi(n as i32 - 1) > 2.0 * tol
+    })
 }
 
 /// The determinant of the row-major n × n matrix `a` (overwritten) by Gaussian elimination
@@ -99,5 +137,66 @@ mod tests {
         ];
         assert!(cofactor_null_vector(&low).is_none());
         assert!(cofactor_null_vector(&rows[..3]).is_none());
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
+        /// The rank certificate never claims rank n where the SVD rule of `super::rank`
+        /// finds less: (n + 1) × n matrices whose last column is a combination of the others
+        /// plus noise of 1e-k (k up to 18: from well conditioned to singular), rows scaled by
+        /// up to 10^±4.
+        #[test]
+        fn certificate_agrees_with_the_svd_rule(
+            n in 1usize..=7,
+            k in 0i32..=18,
+            seed in proptest::prelude::any::<u64>(),
+        ) {
+            use rand::{Rng, SeedableRng, rngs::StdRng};
+            let mut rng = StdRng::seed_from_u64(seed);
+            let m = n + 1;
+            let mut data = vec![0.0; m * n];
+            let mix: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+            for j in 0..m {
+                let scale = 10f64.powf(rng.random_range(-4.0..4.0));
+                let mut last = 0.0;
+                for i in 0..n {
+                    let x = rng.random_range(-1.0..1.0);
+                    if i + 1 < n {
+                        data[j * n + i] = scale * x;
+                        last += mix[i] * x;
+                    } else {
+                        data[j * n + i] = scale * (last + 10f64.powi(-k) * x);
+                    }
+                }
+            }
+            if let Some(h) = cofactor_null_vector_flat(&data, n)
+                && cofactors_prove_full_rank(&data, n, &h)
+            {
+                let a = nalgebra::DMatrix::from_row_slice(m, n, &data);
+                let s = a.singular_values();
+                proptest::prop_assert_eq!(
+                    crate::linalg::rank_of_singular_values(m, n, s.as_slice()),
+                    n,
+                    "{:?}", data
+                );
+            }
+        }
+    }
+
+    /// Well-conditioned matrices get the certificate (the fast path is the common one).
+    #[test]
+    fn certificate_holds_for_well_conditioned_matrices() {
+        use rand::{Rng, SeedableRng, rngs::StdRng};
+        let mut rng = StdRng::seed_from_u64(5);
+        let mut proven = 0;
+        for _ in 0..1000 {
+            let n = rng.random_range(1..=6);
+            let data: Vec<f64> = (0..(n + 1) * n)
+                .map(|_| 0.01 * rng.random_range(-1.0..1.0))
+                .collect();
+            let h = cofactor_null_vector_flat(&data, n).unwrap();
+            proven += usize::from(cofactors_prove_full_rank(&data, n, &h));
+        }
+        assert!(proven >= 990, "only {proven} of 1000 proven");
     }
 }

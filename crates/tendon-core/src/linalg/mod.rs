@@ -14,7 +14,7 @@ pub mod kernels;
 pub mod rank;
 pub mod scaling;
 
-pub use cofactor::cofactor_null_vector;
+pub use cofactor::{cofactor_null_vector, cofactor_null_vector_flat, cofactors_prove_full_rank};
 pub use rank::{
     RELATIVE, column_basis, null_space, pseudo_inverse, rank, rank_of_singular_values,
     rank_tolerance,

@@ -128,8 +128,46 @@ impl StructureMatrix {
 
     /// Builds from an nalgebra matrix (m×n), rejecting empty and non-finite input.
     pub fn from_dmatrix(a: &DMatrix<f64>) -> Result<Self> {
-        let rows: Vec<Vec<f64>> = a.row_iter().map(|r| r.iter().copied().collect()).collect();
-        Self::from_rows(&rows)
+        let (m, n) = a.shape();
+        Self::from_row_major(m, n, a.transpose().as_slice().to_vec())
+    }
+
+    /// Builds from `m · n` row-major entries (row j = tendon j), rejecting an empty shape, a
+    /// wrong count and non-finite entries (named by row and column, as [`from_rows`](Self::from_rows)).
+    pub fn from_row_major(m: usize, n: usize, data: Vec<f64>) -> Result<Self> {
+        let empty = |message: &str| TendonError::Empty {
+            source_name: "<input>".into(),
+            message: message.into(),
+        };
+        if m == 0 {
+            return Err(empty("no rows (tendons)"));
+        }
+        if n == 0 {
+            return Err(empty("row 1 has no entries (joints)"));
+        }
+        if data.len() != m * n {
+            return Err(TendonError::Dimension {
+                what: format!("entries of a {m} × {n} matrix"),
+                expected: m * n,
+                found: data.len(),
+            });
+        }
+        if let Some(k) = data.iter().position(|v| !v.is_finite()) {
+            return Err(TendonError::NonFinite {
+                source_name: "<input>".into(),
+                row: k / n + 1,
+                col: k % n + 1,
+                value: format!("{}", data[k]),
+            });
+        }
+        Ok(StructureMatrix {
+            m,
+            n,
+            data,
+            name: None,
+            joint_names: None,
+            tendon_names: None,
+        })
     }
 
     /// Number of tendons (rows).
@@ -150,6 +188,11 @@ impl StructureMatrix {
     /// Row `j` (tendon j) as a slice.
     pub fn row(&self, j: usize) -> &[f64] {
         &self.data[j * self.n..(j + 1) * self.n]
+    }
+
+    /// The row-major entries (m · n; row j = tendon j).
+    pub fn as_slice(&self) -> &[f64] {
+        &self.data
     }
 
     /// The rows as nested vectors.

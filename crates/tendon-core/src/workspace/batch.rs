@@ -3,7 +3,7 @@
 //! deterministic steps; the summary is reduced sequentially afterwards).
 
 use super::aggregate::{Summary, summarize};
-use super::capacity::{blocked_directions, capacities, reachable_bounded};
+use super::capacity::{blocked_directions, blocked_of_cofactors, capacities, reachable_bounded};
 use crate::dexterity::dexterity;
 use crate::error::{Result, TendonError};
 use crate::feasibility::{ReasonKind, verdict};
@@ -76,8 +76,8 @@ impl PoseStack {
 
     /// Pose `p` as a structure matrix.
     pub fn matrix(&self, p: usize) -> StructureMatrix {
-        let rows: Vec<Vec<f64>> = self.pose(p).chunks(self.n).map(<[f64]>::to_vec).collect();
-        StructureMatrix::from_rows(&rows).expect("entries were checked finite")
+        StructureMatrix::from_row_major(self.m, self.n, self.pose(p).to_vec())
+            .expect("entries were checked finite")
     }
 }
 
@@ -178,12 +178,22 @@ pub fn analyze_pose(
     let blocked = if v.feasible {
         Vec::new()
     } else {
-        blocked_directions(&v.scaled.hat)?
+        // the verdict's cofactors of Â when it had them (the same as recomputed)
+        match v
+            .cofactors
+            .as_deref()
+            .and_then(|h| blocked_of_cofactors(&v.scaled.hat, h))
+        {
+            Some(b) => b,
+            None => blocked_directions(&v.scaled.hat)?,
+        }
     };
-    let (ud1, sigma_min) = if m > n + 1 && v.margin == 0.0 {
+    let (ud1, sigma_min) = if m > n && v.margin == 0.0 {
         // No positive null vector of Aᵀ (or rank < n): UD₁ (eq 26) is 0 since it needs ĥ ≥ 0
-        // with a positive minimum; `dexterity` would find the same after its bias QP.
-        // (σ_n by the same decomposition as `dexterity`'s, so equal to the last bit)
+        // with a positive minimum (m = n + 1: the null line's cofactor vector has entries of
+        // both signs or a zero; m > n + 1: `dexterity` would find the same after its bias QP),
+        // so only σ_n is needed: by `dexterity`'s SVD (with U), whose σ it equals to the last
+        // bit (nalgebra's values-only SVD differs by up to 1e-9 relative).
         let svd = a.to_dmatrix().svd(true, false);
         (0.0, svd.singular_values[n - 1])
     } else if m > n {
@@ -255,14 +265,9 @@ pub fn analyze_batch(
             "required torques are tested within force bounds: give f_min and f_max".into(),
         ));
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| TendonError::InvalidArgument(format!("thread pool: {e}")))?;
-    let threads = pool.current_num_threads();
-    progress.start("poses", stack.len() as u64);
-    let chunks: Vec<Result<Vec<PoseResult>>> = pool.install(|| {
-        (0..stack.len().div_ceil(CHUNK))
+    let work = || -> (usize, Vec<Result<Vec<PoseResult>>>) {
+        progress.start("poses", stack.len() as u64);
+        let chunks = (0..stack.len().div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
                 let range = c * CHUNK..((c + 1) * CHUNK).min(stack.len());
@@ -275,8 +280,19 @@ pub fn analyze_batch(
                 progress.advance(range.len() as u64);
                 out
             })
-            .collect()
-    });
+            .collect();
+        (rayon::current_num_threads(), chunks)
+    };
+    // All cores: rayon's global pool, whose threads stay warm between calls; a count: a pool
+    // of its own.
+    let (threads, chunks) = match options.threads {
+        None => work(),
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .map_err(|e| TendonError::InvalidArgument(format!("thread pool: {e}")))?
+            .install(work),
+    };
     let mut poses = Vec::with_capacity(stack.len());
     for chunk in chunks {
         poses.extend(chunk?);

@@ -50,12 +50,22 @@ pub fn blocked_directions(a: &StructureMatrix) -> Result<Vec<(usize, i8)>> {
 /// [`crate::feasibility::lp::MARGIN_TOL`] count as zero, as the verdict's margin does. `None`
 /// for other shapes or when the cofactors vanish.
 pub fn blocked_closed_form(a: &StructureMatrix) -> Option<Vec<(usize, i8)>> {
-    use crate::feasibility::lp::MARGIN_TOL;
     let (m, n) = (a.m(), a.n());
     if m != n + 1 {
         return None;
     }
-    let h = crate::linalg::cofactor_null_vector(&a.to_rows())?;
+    let h = crate::linalg::cofactor_null_vector_flat(a.as_slice(), n)?;
+    blocked_of_cofactors(a, &h)
+}
+
+/// [`blocked_closed_form`] given the cofactor vector `h` of `a`
+/// ([`crate::linalg::cofactor_null_vector_flat`]), as a verdict of `a` found it.
+pub fn blocked_of_cofactors(a: &StructureMatrix, h: &[f64]) -> Option<Vec<(usize, i8)>> {
+    use crate::feasibility::lp::MARGIN_TOL;
+    let (m, n) = (a.m(), a.n());
+    if m != n + 1 || h.len() != m {
+        return None;
+    }
     let top = h.iter().fold(0.0f64, |t, x| t.max(x.abs()));
     let k = h.iter().position(|x| x.abs() == top)?;
     let h: Vec<f64> = h.iter().map(|x| x / top).collect();

@@ -382,8 +382,8 @@ def analyze_poses(
 
     Returns a dict: "feasible" (P,) bool, "rank" (P,) int64, "margin", "ud1", "sigma_min" (P,)
     float64 (verdict, rank and margin as ``check``, UD1 as ``dexterity``), "reason" list of
-    str | None ("too_few_tendons", "one_way_joint", "synergetic", "limited"), "blocked" list of
-    lists of [joint, sign] (joint directions no f >= 0 drives), "capacity" (P, n, 2) N·m or None
+    str | None ("too_few_tendons", "one_way_joint", "synergetic", "limited"), "blocked" (P, n, 2)
+    bool ([p, j, 0] when no f >= 0 drives +tau_j at pose p, [p, j, 1] for -tau_j), "capacity" (P, n, 2) N·m or None
     ([:, :, 0] largest +tau_j, [:, :, 1] largest -tau_j magnitude, every other joint torque zero,
     f_min <= f <= f_max), "reachable" (P, R) bool or None, and "summary": {"poses", "n", "m",
     "threads", "feasible_fraction", "direction_fraction" (n, 2), "ud1_mean", "ud1_min",

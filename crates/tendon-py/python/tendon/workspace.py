@@ -288,14 +288,27 @@ class WorkspaceReport:
       ``margin``, ``ud1``, ``sigma_min``, ``capacity`` (poses × joints × 2, N·m: the largest
       ``+τ_j`` and ``−τ_j`` reachable with every other joint torque zero; ``None`` without
       force bounds), ``reachable`` (poses × required torques, bool; ``None`` without
-      ``required``); ``reason`` and ``blocked`` (lists per pose: why a pose is infeasible
-      and the joint directions, ``[joint, sign]``, it cannot drive).
+      ``required``); ``blocked_mask`` (poses × joints × 2, bool: ``[p, j, 0]`` when no pull
+      drives ``+τ_j`` at pose p, ``[p, j, 1]`` for ``−τ_j``); ``reason`` and ``blocked``
+      (lists per pose: why a pose is infeasible and the joint directions, ``[joint, sign]``,
+      it cannot drive; ``blocked`` is made from ``blocked_mask`` when first read).
       ``f_min``, ``f_max`` (per tendon, N, or ``None``), ``required`` (torques × joints),
       ``joint_names``, ``tendon_names``, ``joint_ranges`` (joints × 2), ``summary`` (dict).
     """
 
     def __init__(self, **fields: Any) -> None:
         self.__dict__.update(fields)
+        self._blocked: Optional[List[List[List[int]]]] = None
+
+    @property
+    def blocked(self) -> List[List[List[int]]]:
+        """Per pose the joint directions ``[joint, sign]`` (sign ±1) that no pull drives."""
+        if self._blocked is None:
+            self._blocked = [
+                [[int(j), 1 - 2 * int(side)] for j, side in zip(*np.nonzero(pose))]
+                for pose in self.blocked_mask
+            ]
+        return self._blocked
 
     def __repr__(self) -> str:
         s = self.summary
@@ -697,7 +710,7 @@ def workspace(
         ud1=np.asarray(res["ud1"], dtype=float),
         sigma_min=np.asarray(res["sigma_min"], dtype=float),
         reason=list(res["reason"]),
-        blocked=list(res["blocked"]),
+        blocked_mask=np.asarray(res["blocked"], dtype=bool),
         capacity=None if capacity is None else np.asarray(capacity, dtype=float),
         reachable=None if reachable is None else np.asarray(reachable, dtype=bool),
         f_min=None if f_min is None else np.asarray(f_min, dtype=float),

@@ -22,7 +22,11 @@ class WorkspaceReport:
     capacity: Optional[npt.NDArray[np.float64]]
     reachable: Optional[npt.NDArray[np.bool_]]
     reason: List[Optional[str]]
-    blocked: List[List[List[int]]]
+    blocked_mask: npt.NDArray[np.bool_]
+    @property
+    def blocked(self) -> List[List[List[int]]]:
+        """Per pose the joint directions [joint, sign] (sign +-1) that no pull drives."""
+        ...
     f_min: Optional[npt.NDArray[np.float64]]
     f_max: Optional[npt.NDArray[np.float64]]
     required: Optional[npt.NDArray[np.float64]]
