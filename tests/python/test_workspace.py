@@ -396,6 +396,13 @@ def test_heat_maps_are_svg_with_one_cell_per_bin_and_a_legend(finger, tmp_path):
                 pass
         for want in (max(means), min(means)):
             assert any(abs(v - want) <= 5e-4 * (1 + 1e-9) for v in printed), (metric, want, texts)
+    # metric names as `tendon workspace --metric` takes them: a joint by name or by index
+    for by_name, by_index, side in (("capacity:+j2", "capacity:+1", 0), ("capacity:-j1", "capacity:-0", 1)):
+        values, label = rep.metric_values(by_name)
+        np.testing.assert_array_equal(values, rep.metric_values(by_index)[0])
+        np.testing.assert_array_equal(values, rep.capacity[:, int(by_index[-1]), side])
+        assert label == f"capacity {by_name[9]}{by_name[10:]} (N·m)"
+    assert rep.metric_values("feasible")[1] == "feasible fraction"
     with pytest.raises(ValueError, match="no joint named 'j9'"):
         rep.plot("j1", "j9")
     with pytest.raises(ValueError, match="unknown metric"):

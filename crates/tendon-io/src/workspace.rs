@@ -66,7 +66,8 @@ pub fn heatmaps(
             let metric = s.metric.label(joint_names);
             let (xl, yl) = (label(s.x), label(s.y));
             let title = format!(
-                "{metric} over {xl}, {yl} (mean per bin, {} poses)",
+                "{} over {xl}, {yl} (mean per bin, {} poses)",
+                s.metric.title(joint_names),
                 report.poses.len()
             );
             Ok((

@@ -9,7 +9,9 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use tendon_core::progress::NoProgress;
-use tendon_core::workspace::{BatchOptions, ForceBounds, PoseStack, analyze_batch, bin_means};
+use tendon_core::workspace::{
+    BatchOptions, ForceBounds, Metric, PoseStack, analyze_batch, bin_means, resolve_joint,
+};
 use tendon_io::workspace::{heatmap_file_name, heatmap_svg};
 
 /// A float64 array of `ndim` dimensions from any numpy array or nested sequence: (shape, data).
@@ -234,6 +236,45 @@ fn workspace_heatmap_file_name(metric: &str, x: &str, y: &str) -> String {
     heatmap_file_name(metric, x, y)
 }
 
+/// (kind, joint, side, label, title) of a metric, as `workspace_metric` returns it.
+type MetricParts = (&'static str, Option<usize>, Option<usize>, String, String);
+
+/// A heat-map metric by its name (tendon_core::workspace::Metric::parse, the names of
+/// `WorkspaceReport.plot` and `tendon workspace --metric`): (kind, joint, side, label, title),
+/// kind "feasible", "margin", "ud1" or "capacity" (then joint is its index in `joint_names`
+/// and side 0 for +, 1 for -, else both None), label the file-name form ("capacity+pip"), title
+/// the legend's ("feasible fraction", "capacity +pip (N·m)"). An unknown name or joint raises
+/// ValueError.
+#[pyfunction]
+#[pyo3(name = "_workspace_metric")]
+fn workspace_metric(
+    metric: &str,
+    joint_names: Vec<String>,
+) -> PyResult<MetricParts> {
+    let m = Metric::parse(metric, Some(&joint_names), joint_names.len()).map_err(py_err)?;
+    let (kind, joint, side) = match m {
+        Metric::Feasible => ("feasible", None, None),
+        Metric::Margin => ("margin", None, None),
+        Metric::Ud1 => ("ud1", None, None),
+        Metric::Capacity { joint, sign } => ("capacity", Some(joint), Some(usize::from(sign < 0))),
+    };
+    Ok((
+        kind,
+        joint,
+        side,
+        m.label(Some(&joint_names)),
+        m.title(Some(&joint_names)),
+    ))
+}
+
+/// The index of a joint named `name` in `joint_names`, or of the 0-based index `name` spells
+/// (tendon_core::workspace::resolve_joint). Otherwise ValueError naming the joints.
+#[pyfunction]
+#[pyo3(name = "_workspace_joint")]
+fn workspace_joint(name: &str, joint_names: Vec<String>) -> PyResult<usize> {
+    resolve_joint(name, Some(&joint_names), joint_names.len()).map_err(py_err)
+}
+
 /// Writes `text` to `path` whole or not at all (tendon_io::atomic::write_atomic: a temporary
 /// file beside it, synced and renamed). Failure raises ValueError naming the path.
 #[pyfunction]
@@ -256,6 +297,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analyze_poses, m)?)?;
     m.add_function(wrap_pyfunction!(workspace_heatmap, m)?)?;
     m.add_function(wrap_pyfunction!(workspace_heatmap_file_name, m)?)?;
+    m.add_function(wrap_pyfunction!(workspace_metric, m)?)?;
+    m.add_function(wrap_pyfunction!(workspace_joint, m)?)?;
     m.add_function(wrap_pyfunction!(write_text_atomic, m)?)?;
     m.add_function(wrap_pyfunction!(check_writable, m)?)?;
     Ok(())

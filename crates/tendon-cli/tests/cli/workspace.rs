@@ -193,12 +193,12 @@ fn bad_plots_are_refused_before_anything_is_written() {
     refused(
         &["workspace", "-", "--plot", "mcp,dip", "--out", o],
         Some(&input),
-        "no joint \"dip\": the batch has joints mcp, pip",
+        "no joint named 'dip' (there are joints mcp, pip)",
     );
     refused(
         &["workspace", "-", "--plot", "0,7", "--out", o],
         Some(&input),
-        "no joint \"7\"",
+        "no joint named '7'",
     );
     refused(
         &[
@@ -226,7 +226,7 @@ fn bad_plots_are_refused_before_anything_is_written() {
             o,
         ],
         Some(&input),
-        "metric \"speed\" is not one of",
+        "unknown metric \"speed\": one of",
     );
     refused(
         &["workspace", "-", "--plot", "mcp,pip"],

@@ -36,7 +36,7 @@ impl Metric {
         }
         let bad = || {
             TendonError::InvalidArgument(format!(
-                "metric {text:?} is not one of feasible, margin, ud1, capacity:+J, capacity:-J (J a joint name or index)"
+                "unknown metric {text:?}: one of feasible, margin, ud1, capacity:+J, capacity:-J (J a joint name or index)"
             ))
         };
         let spec = text.strip_prefix("capacity:").ok_or_else(bad)?;
@@ -64,7 +64,22 @@ impl Metric {
         }
     }
 
-    /// A name for titles and file names (`capacity+pip`, `capacity-2` for joint index 2
+    /// The quantity as a heat map's title and legend name it: `feasible fraction` (a bin's
+    /// mean of [`Metric::Feasible`]), `margin`, `UD1`, `capacity +pip (N·m)`.
+    pub fn title(&self, joint_names: Option<&[String]>) -> String {
+        match *self {
+            Metric::Feasible => "feasible fraction".into(),
+            Metric::Margin => "margin".into(),
+            Metric::Ud1 => "UD1".into(),
+            Metric::Capacity { joint, sign } => format!(
+                "capacity {}{} (N·m)",
+                if sign > 0 { '+' } else { '-' },
+                joint_names.map_or(joint.to_string(), |n| n[joint].clone())
+            ),
+        }
+    }
+
+    /// A name for file names (`capacity+pip`, `capacity-2` for joint index 2
     /// without names).
     pub fn label(&self, joint_names: Option<&[String]>) -> String {
         match *self {
@@ -95,7 +110,7 @@ pub fn resolve_joint(name: &str, joint_names: Option<&[String]>, count: usize) -
         None => format!("joint indices 0..{}", count.saturating_sub(1)),
     };
     Err(TendonError::InvalidArgument(format!(
-        "no joint {name:?}: the batch has {known}"
+        "no joint named '{name}' (there are {known})"
     )))
 }
 

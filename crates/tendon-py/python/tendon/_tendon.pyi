@@ -424,3 +424,15 @@ def _workspace_heatmap_file_name(metric: str, x: str, y: str) -> str:
     "margin", "ud1", "capacity+J" or "capacity-J"; other characters than ASCII letters, digits
     and "._+-" become "_")."""
     ...
+
+def _workspace_metric(
+    metric: str, joint_names: List[str]
+) -> Tuple[str, Optional[int], Optional[int], str, str]:
+    """A heat-map metric by name: (kind, joint, side, label, title); kind "feasible", "margin",
+    "ud1" or "capacity" (joint index and side 0 = +, 1 = - for capacity, else None). ValueError
+    for an unknown name or joint."""
+    ...
+
+def _workspace_joint(name: str, joint_names: List[str]) -> int:
+    """The index of joint `name` (a name of joint_names or a 0-based index). ValueError otherwise."""
+    ...

@@ -319,48 +319,23 @@ class WorkspaceReport:
         )
 
     def _joint(self, name: Union[str, int], what: str) -> int:
-        if isinstance(name, (int, np.integer)) and not isinstance(name, bool):
-            k = int(name)
-            if not 0 <= k < len(self.joint_names):
-                raise ValueError(
-                    f"{what} joint index {k} is out of range (there are "
-                    f"{len(self.joint_names)} joints)"
-                )
-            return k
-        if name not in self.joint_names:
-            raise ValueError(
-                f"no joint named {name!r} in the report ({what}; its joints: "
-                f"{', '.join(self.joint_names)})"
-            )
-        return self.joint_names.index(name)
+        try:
+            return _tendon._workspace_joint(str(name), list(self.joint_names))
+        except ValueError as e:
+            raise ValueError(f"{what}: {e}") from None
 
     def metric_values(self, metric: str = "feasible") -> Tuple[np.ndarray, str]:
-        """The per-pose values a heat map of ``metric`` averages, and their label:
+        """The per-pose values a heat map of ``metric`` averages, and their legend's name:
         ``"feasible"`` (1 or 0: the bins show the feasible fraction), ``"margin"``,
-        ``"ud1"``, or ``"capacity:+NAME"`` / ``"capacity:-NAME"`` (joint NAME's torque capacity
-        in that direction, N·m)."""
-        if metric in ("feasible", "margin", "ud1"):
-            values = np.asarray(getattr(self, metric), dtype=float)
-            label = {
-                "feasible": "feasible fraction",
-                "margin": "margin",
-                "ud1": "UD1",
-            }[metric]
-            return values, label
-        if metric.startswith("capacity:") and len(metric) > 10 and metric[9] in "+-":
-            if self.capacity is None:
-                raise ValueError(
-                    f"metric {metric!r} needs tendon force bounds (the report has none)"
-                )
-            j = self._joint(metric[10:], "metric")
-            side = 0 if metric[9] == "+" else 1
-            return (
-                np.asarray(self.capacity[:, j, side], dtype=float),
-                f"capacity {metric[9]}{self.joint_names[j]} (N·m)",
-            )
-        raise ValueError(
-            f"unknown metric {metric!r} (feasible, margin, ud1, capacity:+JOINT, capacity:-JOINT)"
-        )
+        ``"ud1"``, or ``"capacity:+J"`` / ``"capacity:-J"`` (joint J's torque capacity in that
+        direction, N·m; J a joint name or index), the names ``tendon workspace --metric``
+        takes."""
+        kind, joint, side, _, title = _tendon._workspace_metric(metric, list(self.joint_names))
+        if kind != "capacity":
+            return np.asarray(getattr(self, kind), dtype=float), title
+        if self.capacity is None:
+            raise ValueError(f"metric {metric!r} needs tendon force bounds (the report has none)")
+        return np.asarray(self.capacity[:, joint, side], dtype=float), title
 
     def plot(
         self,

@@ -54,12 +54,13 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _file_name(metric: str, x: str, y: str) -> str:
+def _file_name(metric: str, x: str, y: str, joint_names: List[str]) -> str:
     """``heatmap_<metric>_<x>_<y>.svg`` as ``tendon workspace`` names its maps
-    (``capacity:+J`` becomes ``capacity+J``)."""
+    (``capacity:+J`` becomes ``capacity+NAME``)."""
     from .. import _tendon
 
-    return _tendon._workspace_heatmap_file_name(metric.replace("capacity:", "capacity"), x, y)
+    label = _tendon._workspace_metric(metric, joint_names)[3]
+    return _tendon._workspace_heatmap_file_name(label, x, y)
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -122,7 +123,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         if not pairs and len(sampled) >= 2:
             pairs = [(sampled[0], sampled[1])]
         svgs = {
-            _file_name(m, x, y): report.plot(x, y, metric=m)
+            _file_name(m, x, y, report.joint_names): report.plot(x, y, metric=m)
             for x, y in pairs
             for m in metrics
         }
