@@ -104,7 +104,13 @@ fn batch_equals_check_and_dexterity_one_at_a_time() {
             if m > n {
                 let d = dexterity(&a.to_dmatrix()).unwrap();
                 assert!((r.ud1 - d.ud1).abs() <= 1e-9, "pose {p}");
-                assert!((r.sigma_min - d.singular_values[n - 1]).abs() <= 1e-12);
+                assert!(
+                    (r.sigma_min - d.singular_values[n - 1]).abs() <= 1e-12,
+                    "{m}x{n} {} vs {} {:?}",
+                    r.sigma_min,
+                    d.singular_values[n - 1],
+                    a.as_slice()
+                );
             } else {
                 assert_eq!(r.ud1, 0.0);
             }

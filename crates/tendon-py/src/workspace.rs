@@ -127,12 +127,24 @@ fn analyze_poses<'py>(
         "sigma_min",
         PyArray1::from_vec(py, floats(&|k| poses[k].sigma_min)),
     )?;
-    // One interned Python string per kind of reason, shared by the poses.
+    // One Python string per kind of reason, made once and shared by the poses.
+    let mut kinds: Vec<(&'static str, Bound<'py, PyAny>)> = Vec::new();
+    let none = py.None().into_bound(py);
     let reasons: Vec<Bound<'py, PyAny>> = poses
         .iter()
         .map(|r| match r.reason {
-            Some(k) => PyString::intern(py, k.as_str()).into_any(),
-            None => py.None().into_bound(py),
+            Some(k) => {
+                let name = k.as_str();
+                match kinds.iter().find(|(x, _)| *x == name) {
+                    Some((_, s)) => s.clone(),
+                    None => {
+                        let s = PyString::intern(py, name).into_any();
+                        kinds.push((name, s.clone()));
+                        s
+                    }
+                }
+            }
+            None => none.clone(),
         })
         .collect();
     out.set_item("reason", PyList::new(py, reasons)?)?;
@@ -247,10 +259,7 @@ type MetricParts = (&'static str, Option<usize>, Option<usize>, String, String);
 /// ValueError.
 #[pyfunction]
 #[pyo3(name = "_workspace_metric")]
-fn workspace_metric(
-    metric: &str,
-    joint_names: Vec<String>,
-) -> PyResult<MetricParts> {
+fn workspace_metric(metric: &str, joint_names: Vec<String>) -> PyResult<MetricParts> {
     let m = Metric::parse(metric, Some(&joint_names), joint_names.len()).map_err(py_err)?;
     let (kind, joint, side) = match m {
         Metric::Feasible => ("feasible", None, None),

@@ -70,15 +70,23 @@ pub(crate) fn check_jacobian(j: &DMatrix<f64>) -> Result<()> {
 pub fn dexterity(j: &DMatrix<f64>) -> Result<Dexterity> {
     check_jacobian(j)?;
     let (m, n) = j.shape();
-    let svd = j.clone().svd(true, false);
-    let sv: Vec<f64> = svd.singular_values.iter().copied().collect();
+    // One-sided Jacobi (accurate in the small σ to an ulp or two where nalgebra's bidiagonal
+    // SVD was seen off by 1e-9 relative on badly scaled matrices); nalgebra's should the
+    // sweeps not converge.
+    let (sv, u) = match crate::linalg::thin_svd_jacobi(j) {
+        Some(svd) => svd,
+        None => {
+            let svd = j.clone().svd(true, false);
+            let u = svd.u.expect("U was requested");
+            (svd.singular_values.iter().copied().collect(), u)
+        }
+    };
     let s1 = sv[0];
     let sn = sv[n - 1];
     // Rank by the one rule of `crate::linalg::rank`.
     let rank = rank_of_singular_values(m, n, &sv);
     let full_rank = rank == n;
-    let u = svd.u.as_ref().expect("U was requested");
-    let projected = null_projection(u, rank, m);
+    let projected = null_projection(&u, rank, m);
     let h = if m == n + 1 || !full_rank {
         projected
     } else {
@@ -146,7 +154,14 @@ fn best_bias(j: &DMatrix<f64>) -> Result<Option<Vec<f64>>> {
         qp.add_quadratic(k, k, 1.0).bound(k, 1.0, f64::INFINITY);
     }
     for c in 0..n {
-        let col: Vec<f64> = j.column(c).iter().copied().collect();
+        // Each equation Jᵀu = 0 divided by its largest coefficient: the same feasible set,
+        // but equations of one scale (columns of J spanning decades left clarabel at its
+        // iteration limit).
+        let top = j.column(c).amax();
+        if top == 0.0 {
+            continue;
+        }
+        let col: Vec<f64> = j.column(c).iter().map(|x| x / top).collect();
         qp.eq(&col, 0.0);
     }
     let sol = qp.solve()?;

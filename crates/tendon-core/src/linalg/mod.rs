@@ -3,18 +3,21 @@
 //! equilibration of a matrix by row and column scaling ([`scaling`]), the dense Cholesky of
 //! the tension optimizer's Newton step ([`cholesky`]), the envelope Cholesky of the
 //! simulation's Ḡ K̄ Ḡᵀ ([`envelope`]), the block-tridiagonal Cholesky of its reference
-//! ([`blocktri`]), and the small SIMD kernels with their AVX2/FMA dispatch that all of them
+//! ([`blocktri`]), the cofactor null vector of an (n + 1) × n matrix ([`cofactor`]), the
+//! SVD of tall matrices by one-sided Jacobi ([`jacobi`]), and the small SIMD kernels with their AVX2/FMA dispatch that all of them
 //! run on ([`kernels`]).
 
 pub mod blocktri;
 pub mod cholesky;
 pub mod cofactor;
 pub mod envelope;
+pub mod jacobi;
 pub mod kernels;
 pub mod rank;
 pub mod scaling;
 
 pub use cofactor::{cofactor_null_vector, cofactor_null_vector_flat, cofactors_prove_full_rank};
+pub use jacobi::{singular_values_jacobi, thin_svd_jacobi};
 pub use rank::{
     RELATIVE, column_basis, null_space, pseudo_inverse, rank, rank_of_singular_values,
     rank_tolerance,

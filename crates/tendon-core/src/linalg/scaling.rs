@@ -36,19 +36,23 @@ impl Equilibration {
 
     /// `Â = D_r A D_c`.
     pub fn apply(&self, a: &DMatrix<f64>) -> DMatrix<f64> {
+        // log₂ of each factor once (the same values an entry-by-entry log₂ gives)
+        let rows: Vec<f64> = self.rows.iter().map(|d| d.log2()).collect();
+        let cols: Vec<f64> = self.cols.iter().map(|d| d.log2()).collect();
         DMatrix::from_fn(a.nrows(), a.ncols(), |i, j| {
-            scaled(a[(i, j)], self.rows[i], self.cols[j])
+            scaled(a[(i, j)], rows[i], cols[j])
         })
     }
 }
 
-/// `d_r · a · d_c`, computed without an intermediate overflow or underflow when the factors
-/// are far apart (the product of all three is of order 1 for an equilibrated entry).
-fn scaled(a: f64, d_r: f64, d_c: f64) -> f64 {
+/// `d_r · a · d_c` from `log₂ d_r` and `log₂ d_c`, computed without an intermediate overflow or
+/// underflow when the factors are far apart (the product of all three is of order 1 for an
+/// equilibrated entry).
+fn scaled(a: f64, log_r: f64, log_c: f64) -> f64 {
     if a == 0.0 {
         0.0
     } else {
-        a * (d_r.log2() + d_c.log2()).exp2()
+        a * (log_r + log_c).exp2()
     }
 }
 

@@ -192,16 +192,13 @@ pub fn analyze_pose(
         // No positive null vector of Aᵀ (or rank < n): UD₁ (eq 26) is 0 since it needs ĥ ≥ 0
         // with a positive minimum (m = n + 1: the null line's cofactor vector has entries of
         // both signs or a zero; m > n + 1: `dexterity` would find the same after its bias QP),
-        // so only σ_n is needed: by `dexterity`'s SVD (with U), whose σ it equals to the last
-        // bit (nalgebra's values-only SVD differs by up to 1e-9 relative).
-        let svd = a.to_dmatrix().svd(true, false);
-        (0.0, svd.singular_values[n - 1])
+        // so only σ_n is needed (one-sided Jacobi; `dexterity`'s SVD with U for larger poses).
+        (0.0, sigma_n(a))
     } else if m > n {
         let d = dexterity(&a.to_dmatrix())?;
         (d.ud1, d.singular_values[n - 1])
     } else if m == n {
-        let s = a.to_dmatrix().singular_values();
-        (0.0, s.min())
+        (0.0, sigma_n(a))
     } else {
         (0.0, 0.0)
     };
@@ -226,6 +223,17 @@ pub fn analyze_pose(
         capacity,
         reachable,
     })
+}
+
+/// The smallest singular value σ_n of `a` (m ≥ n), by the one-sided Jacobi of `dexterity`
+/// ([`crate::linalg::singular_values_jacobi`], the same σ bit for bit), nalgebra's SVD should
+/// its sweeps not converge.
+fn sigma_n(a: &StructureMatrix) -> f64 {
+    let (m, n) = (a.m(), a.n());
+    match crate::linalg::singular_values_jacobi(a.as_slice(), m, n) {
+        Some(s) => s[n - 1],
+        None => a.to_dmatrix().svd(true, false).singular_values[n - 1],
+    }
 }
 
 /// Poses per unit of parallel work (and per progress step).
@@ -275,6 +283,12 @@ pub fn analyze_batch(
                     .clone()
                     .map(|p| {
                         analyze_pose(&stack.matrix(p), options.bounds.as_ref(), &options.required)
+                            .map_err(|e| match e {
+                                TendonError::Solver(msg) => {
+                                    TendonError::Solver(format!("pose {p} (0-based): {msg}"))
+                                }
+                                other => other,
+                            })
                     })
                     .collect::<Result<Vec<_>>>();
                 progress.advance(range.len() as u64);
