@@ -19,6 +19,7 @@ use std::hint::black_box;
 use std::time::Instant;
 use tendon_core::StructureMatrix;
 use tendon_core::feasibility::{check, lp, scaled::Scaled};
+use tendon_core::linalg::singular_values_jacobi;
 use tendon_core::progress::NoProgress;
 use tendon_core::workspace::capacity::{capacities, capacities_clarabel};
 use tendon_core::workspace::{
@@ -111,6 +112,34 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             hats.iter()
                 .map(|h| lp::margin_clarabel(black_box(h)).unwrap().margin)
+                .sum::<f64>()
+        })
+    });
+    g.finish();
+    // σ_min of a pose: one-sided Jacobi (the batch's and dexterity's) against nalgebra's SVD
+    // with U (the previous path) and without (inaccurate to 1e-9 relative).
+    let mut g = c.benchmark_group("workspace/sigma_min");
+    g.bench_function("jacobi 5x4 (64 poses)", |b| {
+        b.iter(|| {
+            small
+                .iter()
+                .map(|a| singular_values_jacobi(black_box(a.as_slice()), 5, 4).unwrap()[3])
+                .sum::<f64>()
+        })
+    });
+    g.bench_function("nalgebra svd with U 5x4 (64 poses)", |b| {
+        b.iter(|| {
+            small
+                .iter()
+                .map(|a| black_box(a).to_dmatrix().svd(true, false).singular_values[3])
+                .sum::<f64>()
+        })
+    });
+    g.bench_function("nalgebra values only 5x4 (64 poses)", |b| {
+        b.iter(|| {
+            small
+                .iter()
+                .map(|a| black_box(a).to_dmatrix().singular_values()[3])
                 .sum::<f64>()
         })
     });

@@ -260,13 +260,13 @@ def test_capacity_and_reachability_agree_with_an_lp_on_random_instances():
 
 def test_sigma_min_and_dexterity_agree_with_lapack_on_badly_scaled_matrices():
     """The batch's sigma_min and tendon.dexterity's singular values (one-sided Jacobi) against
-    LAPACK's SVD (numpy), on matrices whose rows and columns span three decades. (At four
-    decades, UD1's bias QP of m > n + 1, solved by clarabel, reaches its iteration limit on about
-    one pose in a thousand: the batch then stops with an error naming the pose.)"""
+    LAPACK's SVD (numpy), on matrices whose rows and columns span four decades (where UD1's bias
+    QP of m > n + 1 needs both of its formulations: each alone left clarabel at its iteration
+    limit on one of these poses)."""
     rng = np.random.default_rng(3)
     for m, n in ((5, 4), (6, 3), (4, 4), (9, 4)):
-        rows = 10.0 ** rng.uniform(-1.5, 1.5, size=(200, m, 1))
-        cols = 10.0 ** rng.uniform(-1.5, 1.5, size=(200, 1, n))
+        rows = 10.0 ** rng.uniform(-2, 2, size=(200, m, 1))
+        cols = 10.0 ** rng.uniform(-2, 2, size=(200, 1, n))
         mats = rows * cols * rng.uniform(-1.0, 1.0, size=(200, m, n))
         res = tendon._tendon.analyze_poses(mats)
         ref = np.linalg.svd(mats, compute_uv=False)
@@ -277,25 +277,6 @@ def test_sigma_min_and_dexterity_agree_with_lapack_on_badly_scaled_matrices():
         if m > n:
             for a, s in zip(mats[:40], ref[:40]):
                 np.testing.assert_allclose(tendon.dexterity(a)["singular_values"], s, rtol=1e-9)
-
-
-def test_a_pose_whose_qp_fails_is_named():
-    """A known weak spot, named: a feasible 6 x 3 pose whose tendon rows span five decades
-    leaves the bias QP of UD1 (m > n + 1, clarabel) at its iteration limit."""
-    a = np.array(
-        [
-            [0.1602185266703535, -0.010167990116847077, -0.0058151141142233215],
-            [-0.0017791685921301251, -0.015677308922193007, 0.0027390973149979065],
-            [101.4103601702707, -46.39054921361584, -12.609100127714184],
-            [282.7895996370981, -26.662306704705443, -9.572936290269842],
-            [4.783408220280465, 0.39812465811115366, -0.2509711515455251],
-            [-0.539904227119931, 0.16389816905968219, 0.024862330169107775],
-        ]
-    )
-    assert tendon.check(a).feasible
-    stack = np.stack([a * 0.0 + 0.01, a])
-    with pytest.raises(ValueError, match=r"pose 1 \(0-based\): .*clarabel status MaxIterations"):
-        tendon._tendon.analyze_poses(stack)
 
 
 def test_blocked_directions_are_those_no_pull_drives():

@@ -146,18 +146,22 @@ fn null_projection(u: &DMatrix<f64>, rank: usize, m: usize) -> Vec<f64> {
 }
 
 /// The generalization for m > n+1: `u = argmin ‖u‖ s.t. Jᵀu = 0, u ≥ 1`, returned normalized;
-/// `None` when no positive null vector exists.
+/// `None` when no positive null vector exists. Solved with each equation divided by its largest
+/// coefficient (the same feasible set; columns of J that span decades left clarabel at its
+/// iteration limit) and, should clarabel fail on that form, as given.
 fn best_bias(j: &DMatrix<f64>) -> Result<Option<Vec<f64>>> {
+    best_bias_in(j, true).or_else(|scaled| best_bias_in(j, false).map_err(|_| scaled))
+}
+
+/// [`best_bias`] with the equations scaled to a largest coefficient of 1 (`scale`) or as given.
+fn best_bias_in(j: &DMatrix<f64>, scale: bool) -> Result<Option<Vec<f64>>> {
     let (m, n) = j.shape();
     let mut qp = ConicProblem::new(m);
     for k in 0..m {
         qp.add_quadratic(k, k, 1.0).bound(k, 1.0, f64::INFINITY);
     }
     for c in 0..n {
-        // Each equation Jᵀu = 0 divided by its largest coefficient: the same feasible set,
-        // but equations of one scale (columns of J spanning decades left clarabel at its
-        // iteration limit).
-        let top = j.column(c).amax();
+        let top = if scale { j.column(c).amax() } else { 1.0 };
         if top == 0.0 {
             continue;
         }
