@@ -67,31 +67,41 @@ impl Metric {
     /// The quantity as a heat map's title and legend name it: `feasible fraction` (a bin's
     /// mean of [`Metric::Feasible`]), `margin`, `UD1`, `capacity +pip (N·m)`.
     pub fn title(&self, joint_names: Option<&[String]>) -> String {
-        match *self {
-            Metric::Feasible => "feasible fraction".into(),
-            Metric::Margin => "margin".into(),
-            Metric::Ud1 => "UD1".into(),
-            Metric::Capacity { joint, sign } => format!(
-                "capacity {}{} (N·m)",
-                if sign > 0 { '+' } else { '-' },
-                joint_names.map_or(joint.to_string(), |n| n[joint].clone())
-            ),
+        match self.direction(joint_names) {
+            Some(d) => format!("capacity {d} (N·m)"),
+            None => self.name(&["feasible fraction", "margin", "UD1"]),
         }
     }
 
     /// A name for file names (`capacity+pip`, `capacity-2` for joint index 2
     /// without names).
     pub fn label(&self, joint_names: Option<&[String]>) -> String {
+        match self.direction(joint_names) {
+            Some(d) => format!("capacity{d}"),
+            None => self.name(&["feasible", "margin", "ud1"]),
+        }
+    }
+
+    /// `+pip` / `-2` (the joint's name, or its index without names) for a capacity.
+    fn direction(&self, joint_names: Option<&[String]>) -> Option<String> {
         match *self {
-            Metric::Feasible => "feasible".into(),
-            Metric::Margin => "margin".into(),
-            Metric::Ud1 => "ud1".into(),
-            Metric::Capacity { joint, sign } => format!(
-                "capacity{}{}",
+            Metric::Capacity { joint, sign } => Some(format!(
+                "{}{}",
                 if sign > 0 { '+' } else { '-' },
                 joint_names.map_or(joint.to_string(), |n| n[joint].clone())
-            ),
+            )),
+            _ => None,
         }
+    }
+
+    /// The one of `[feasible, margin, ud1]` names of the other metrics.
+    fn name(&self, names: &[&str; 3]) -> String {
+        match self {
+            Metric::Feasible => names[0],
+            Metric::Margin => names[1],
+            _ => names[2],
+        }
+        .into()
     }
 }
 
