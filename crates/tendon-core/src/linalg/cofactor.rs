@@ -54,7 +54,7 @@ pub fn cofactor_null_vector_flat(data: &[f64], n: usize) -> Option<Vec<f64>> {
 }
 
 /// Whether the cofactors `h` ([`cofactor_null_vector_flat`]) of the (n + 1) × n row-major
-/// `data` prove rank n under the rule of [`super::rank`] (σ_n above
+/// `data` prove rank n under the rule of [`mod@super::rank`] (σ_n above
 /// [`super::rank_tolerance`]) without an SVD: σ_n(A) ≥ σ_n(A₋ₖ) (a row more never lowers the
 /// smallest singular value) ≥ |det A₋ₖ| / ‖A₋ₖ‖_F^{n−1} (as |det B| = Π σ_i(B) ≤ σ_n(B)
 /// σ_1(B)^{n−1}), while σ_max ≤ ‖A‖_F. The bound must clear twice the tolerance, so that an
