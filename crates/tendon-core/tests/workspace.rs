@@ -277,3 +277,40 @@ proptest! {
         }
     }
 }
+
+/// With force bounds of `f_min = 0` the batch skips Algorithm 2's LP for directions of clearly
+/// positive capacity: its blocked directions equal those of the batch without bounds (every
+/// LP solved), on poses with blocked directions (one-way joints) and without.
+#[test]
+fn blocked_directions_with_capacities_equal_those_without() {
+    let mut rng = StdRng::seed_from_u64(31);
+    for (m, n) in [(7, 4), (9, 5), (6, 3)] {
+        let poses = 300;
+        let mut data = Vec::with_capacity(poses * m * n);
+        for p in 0..poses {
+            let mut pose = random_pose(&mut rng, m, n);
+            if p % 3 == 0 {
+                // joint p % n pulled one way only: its other direction is blocked
+                let i = p % n;
+                for j in 0..m {
+                    pose[j * n + i] = pose[j * n + i].abs();
+                }
+            }
+            data.extend(pose);
+        }
+        let stack = PoseStack::new(m, n, data).unwrap();
+        let f_max: Vec<f64> = (0..m).map(|_| rng.random_range(1.0..1000.0)).collect();
+        let bounded = BatchOptions {
+            bounds: Some(ForceBounds::new(vec![0.0; m], f_max, m).unwrap()),
+            ..BatchOptions::default()
+        };
+        let with = analyze_batch(&stack, &bounded, &NoProgress).unwrap();
+        let without = analyze_batch(&stack, &BatchOptions::default(), &NoProgress).unwrap();
+        let mut blocked = 0;
+        for (p, (x, y)) in with.poses.iter().zip(&without.poses).enumerate() {
+            assert_eq!(x.blocked, y.blocked, "{m} x {n}, pose {p}");
+            blocked += x.blocked.len();
+        }
+        assert!(blocked > poses / 3, "{m} x {n}: only {blocked} blocked directions");
+    }
+}

@@ -3,7 +3,9 @@
 //! deterministic steps; the summary is reduced sequentially afterwards).
 
 use super::aggregate::{Summary, summarize};
-use super::capacity::{blocked_directions, blocked_of_cofactors, capacities, reachable_bounded};
+use super::capacity::{
+    blocked_directions_except, blocked_of_cofactors, capacities, reachable_bounded,
+};
 use crate::dexterity::dexterity;
 use crate::error::{Result, TendonError};
 use crate::feasibility::{ReasonKind, verdict};
@@ -175,6 +177,7 @@ pub fn analyze_pose(
 ) -> Result<PoseResult> {
     let (m, n) = (a.m(), a.n());
     let v = verdict(a)?;
+    let capacity = bounds.map(|b| capacities(a, b)).transpose()?;
     let blocked = if v.feasible {
         Vec::new()
     } else {
@@ -185,7 +188,13 @@ pub fn analyze_pose(
             .and_then(|h| blocked_of_cofactors(&v.scaled.hat, h))
         {
             Some(b) => b,
-            None => blocked_directions(&v.scaled.hat)?,
+            None => {
+                let driven = capacity
+                    .as_deref()
+                    .zip(bounds)
+                    .and_then(|(c, b)| clearly_driven(a, b, c));
+                blocked_directions_except(&v.scaled.hat, driven.as_deref())?
+            }
         }
     };
     let (ud1, sigma_min) = if m > n && v.margin == 0.0 {
@@ -202,7 +211,6 @@ pub fn analyze_pose(
     } else {
         (0.0, 0.0)
     };
-    let capacity = bounds.map(|b| capacities(a, b)).transpose()?;
     let reachable = match bounds {
         Some(b) if !required.is_empty() => Some(
             required
@@ -223,6 +231,25 @@ pub fn analyze_pose(
         capacity,
         reachable,
     })
+}
+
+/// With `f_min = 0`, the directions whose capacity is clearly above 0 (more than 1e-6 of the
+/// joint's torque scale `Σ_j |a_ji| f_max_j`): a force of the box drives them, so pulls do
+/// (Algorithm 2 need not be asked). `None` with a positive `f_min` or an infinite `f_max`.
+fn clearly_driven(a: &StructureMatrix, b: &ForceBounds, c: &[[f64; 2]]) -> Option<Vec<[bool; 2]>> {
+    if b.f_min.iter().any(|&x| x != 0.0) || b.f_max.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    Some(
+        c.iter()
+            .enumerate()
+            .map(|(i, pair)| {
+                let scale: f64 = (0..a.m()).map(|j| a.get(j, i).abs() * b.f_max[j]).sum();
+                let tol = 1e-6 * scale;
+                [pair[0] > tol, pair[1] > tol]
+            })
+            .collect(),
+    )
 }
 
 /// The smallest singular value σ_n of `a` (m ≥ n), by the one-sided Jacobi of `dexterity`

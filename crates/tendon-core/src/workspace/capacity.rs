@@ -21,6 +21,16 @@ use crate::matrix::StructureMatrix;
 /// answer, the conditioning of the LPs it does). In closed form for m = n + 1 of rank n
 /// ([`blocked_closed_form`]), else 2n LPs by the dense simplex.
 pub fn blocked_directions(a: &StructureMatrix) -> Result<Vec<(usize, i8)>> {
+    blocked_directions_except(a, None)
+}
+
+/// [`blocked_directions`], not solving the LPs of the directions `driven` marks as driven
+/// (per joint `[+, −]`, e.g. from capacities clearly above 0 with `f_min = 0`, whose forces,
+/// scaled down, drive them).
+pub fn blocked_directions_except(
+    a: &StructureMatrix,
+    driven: Option<&[[bool; 2]]>,
+) -> Result<Vec<(usize, i8)>> {
     if let Some(out) = blocked_closed_form(a) {
         return Ok(out);
     }
@@ -28,6 +38,9 @@ pub fn blocked_directions(a: &StructureMatrix) -> Result<Vec<(usize, i8)>> {
     let mut out = Vec::new();
     for i in 0..n {
         for sign in [1i8, -1] {
+            if driven.is_some_and(|d| d[i][usize::from(sign < 0)]) {
+                continue;
+            }
             let mut lp = DenseLp::new(m);
             for k in 0..n {
                 let row: Vec<f64> = (0..m).map(|j| a.get(j, k)).collect();
