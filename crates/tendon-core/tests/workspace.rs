@@ -311,6 +311,9 @@ fn blocked_directions_with_capacities_equal_those_without() {
             assert_eq!(x.blocked, y.blocked, "{m} x {n}, pose {p}");
             blocked += x.blocked.len();
         }
-        assert!(blocked > poses / 3, "{m} x {n}: only {blocked} blocked directions");
+        assert!(
+            blocked > poses / 3,
+            "{m} x {n}: only {blocked} blocked directions"
+        );
     }
 }
