@@ -5,6 +5,7 @@ byte for byte (report.json, report.md and the SVG schematics; the measured times
 timing.json)."""
 
 import json
+import pathlib
 import pickle
 import sys
 
@@ -12,24 +13,11 @@ import pytest
 
 import tendon
 
-# A two-joint finger, 3 or 4 tendons: 16 candidate structures, enumerated by every unit.
-SMALL = """
-[structures]
-tendons = [3, 4]
-[mechanism]
-link_lengths = [0.04, 0.03]
-joint_ranges = [[0.0, 1.5], [0.0, 1.5]]
-samples_per_joint = 2
-max_radius = [0.010, 0.008]
-[task]
-kind = "torque_box"
-torque_min = [-0.3, -0.2]
-torque_max = [0.3, 0.2]
-[pulleys]
-radii = [0.005, 0.008, 0.010]
-[rank]
-top = 3
-"""
+# A two-joint finger, 3 or 4 tendons: 16 candidate structures, enumerated by every unit (the
+# configuration of the Rust tests of the synthesis job too).
+SMALL = (
+    pathlib.Path(__file__).resolve().parents[2] / "crates/tendon-synth/tests/data/finger_2dof.toml"
+).read_text()
 
 
 def report_files(d):
@@ -66,7 +54,7 @@ def test_merge_refuses_missing_and_foreign_results():
     results = [u.run() for u in job.units(3)]
     with pytest.raises(ValueError, match="part 1/3 missing"):
         job.merge([results[0], results[2]])
-    other = tendon.SynthJob(SMALL.replace("top = 3", "top = 2"))
+    other = tendon.SynthJob(SMALL.replace("top = 2", "top = 3"))
     with pytest.raises(ValueError, match="another configuration"):
         other.merge(results)
     with pytest.raises(ValueError, match="not a result of SynthUnit.run"):

@@ -840,23 +840,7 @@ mod tests {
     use tendon_core::NormalizedMatrix;
 
     /// A two-joint finger with 3 or 4 tendons (16 candidates): quick in a debug build.
-    const SMALL: &str = r#"
-[structures]
-tendons = [3, 4]
-[mechanism]
-link_lengths = [0.04, 0.03]
-joint_ranges = [[0.0, 1.5], [0.0, 1.5]]
-samples_per_joint = 2
-max_radius = [0.010, 0.008]
-[task]
-kind = "torque_box"
-torque_min = [-0.3, -0.2]
-torque_max = [0.3, 0.2]
-[pulleys]
-radii = [0.005, 0.008, 0.010]
-[rank]
-top = 2
-"#;
+    const SMALL: &str = include_str!("../tests/data/finger_2dof.toml");
 
     fn small() -> DesignConfig {
         DesignConfig::from_toml_str(SMALL, "small").unwrap()

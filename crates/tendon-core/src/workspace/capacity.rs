@@ -35,6 +35,10 @@ pub fn blocked_directions_except(
         return Ok(out);
     }
     let (m, n) = (a.m(), a.n());
+    // the joint equations' rows (columns of A), once for the 2n programs
+    let rows: Vec<Vec<f64>> = (0..n)
+        .map(|k| (0..m).map(|j| a.get(j, k)).collect())
+        .collect();
     let mut out = Vec::new();
     for i in 0..n {
         for sign in [1i8, -1] {
@@ -42,10 +46,9 @@ pub fn blocked_directions_except(
                 continue;
             }
             let mut lp = DenseLp::new(m);
-            for k in 0..n {
-                let row: Vec<f64> = (0..m).map(|j| a.get(j, k)).collect();
+            for (k, row) in rows.iter().enumerate() {
                 let rhs = if k == i { f64::from(sign) } else { 0.0 };
-                lp.row(&row, Sense::Eq, rhs);
+                lp.row(row, Sense::Eq, rhs);
             }
             if lp.solve()?.status == LpStatus::Infeasible {
                 out.push((i, sign));
@@ -115,67 +118,88 @@ pub fn blocked_of_cofactors(a: &StructureMatrix, h: &[f64]) -> Option<Vec<(usize
     Some(out)
 }
 
-/// The scaling of a bounded program: `f = force · f'`, joint equation i divided by `joint[i]`.
-struct Scales {
-    force: f64,
+/// A bounded program in scaled units: `f = force · f'` (force the largest finite bound), joint
+/// equation i divided by `joint[i]`, so that its coefficients and bounds are of order 1.
+struct Program {
+    /// Per joint the torque unit (N·m).
     joint: Vec<f64>,
+    /// Row i: joint i's equation `Σ_j a_ji f'_j · force / joint[i]` (m coefficients).
+    rows: Vec<Vec<f64>>,
+    /// Per tendon the bounds of `f'`.
+    lo: Vec<f64>,
+    hi: Vec<f64>,
 }
 
-fn scales(a: &StructureMatrix, b: &ForceBounds) -> Scales {
-    let force = b
-        .f_max
-        .iter()
-        .chain(&b.f_min)
-        .filter(|x| x.is_finite())
-        .fold(0.0f64, |s, &x| s.max(x));
-    let force = if force > 0.0 { force } else { 1.0 };
-    let joint = (0..a.n())
-        .map(|i| {
-            let top = (0..a.m()).fold(0.0f64, |s, j| s.max(a.get(j, i).abs())) * force;
-            if top > 0.0 { top } else { 1.0 }
-        })
-        .collect();
-    Scales { force, joint }
-}
-
-/// The scaled program over `f'` (m variables) plus `extra` more, with the bounds set and the
-/// joint equations' coefficients in `rows[i]`.
-fn bounded_lp(
-    a: &StructureMatrix,
-    b: &ForceBounds,
-    s: &Scales,
-    extra: usize,
-) -> (DenseLp, Vec<Vec<f64>>) {
-    let (m, n) = (a.m(), a.n());
-    let mut lp = DenseLp::new(m + extra);
-    for j in 0..m {
-        lp.bounds(j, b.f_min[j] / s.force, b.f_max[j] / s.force);
+impl Program {
+    fn new(a: &StructureMatrix, b: &ForceBounds) -> Program {
+        let (m, n) = (a.m(), a.n());
+        let force = b
+            .f_max
+            .iter()
+            .chain(&b.f_min)
+            .filter(|x| x.is_finite())
+            .fold(0.0f64, |s, &x| s.max(x));
+        let force = if force > 0.0 { force } else { 1.0 };
+        let joint: Vec<f64> = (0..n)
+            .map(|i| {
+                let top = (0..m).fold(0.0f64, |s, j| s.max(a.get(j, i).abs())) * force;
+                if top > 0.0 { top } else { 1.0 }
+            })
+            .collect();
+        let rows = (0..n)
+            .map(|i| (0..m).map(|j| a.get(j, i) * force / joint[i]).collect())
+            .collect();
+        Program {
+            joint,
+            rows,
+            lo: b.f_min.iter().map(|x| x / force).collect(),
+            hi: b.f_max.iter().map(|x| x / force).collect(),
+        }
     }
-    let rows = (0..n)
-        .map(|i| {
-            let mut row: Vec<f64> = (0..m).map(|j| a.get(j, i) * s.force / s.joint[i]).collect();
-            row.resize(m + extra, 0.0);
-            row
-        })
-        .collect();
-    (lp, rows)
+
+    /// Row i with `extra` more coefficients: `t` at the first of them when `t` is given.
+    fn row(&self, i: usize, extra: usize, t: Option<f64>) -> Vec<f64> {
+        let mut row = self.rows[i].clone();
+        row.resize(row.len() + extra, 0.0);
+        if let Some(t) = t {
+            row[self.rows[i].len()] = t;
+        }
+        row
+    }
+
+    /// The dense simplex over `f'` plus `extra` variables, the tendons' bounds set.
+    fn simplex(&self, extra: usize) -> DenseLp {
+        let m = self.lo.len();
+        let mut lp = DenseLp::new(m + extra);
+        for j in 0..m {
+            lp.bounds(j, self.lo[j], self.hi[j]);
+        }
+        lp
+    }
+
+    /// The tendons' bounds on a clarabel program (after its equations, as the reference always
+    /// posed them).
+    fn bound_conic(&self, lp: &mut ConicProblem) {
+        for j in 0..self.lo.len() {
+            lp.bound(j, self.lo[j], self.hi[j]);
+        }
+    }
 }
 
 /// Per joint `[capacity in +, capacity in −]` (N·m, both ≥ 0; see the module docs).
 pub fn capacities(a: &StructureMatrix, b: &ForceBounds) -> Result<Vec<[f64; 2]>> {
     let (m, n) = (a.m(), a.n());
-    let s = scales(a, b);
+    let s = Program::new(a, b);
+    let mut c = vec![0.0; m + 1];
+    c[m] = 1.0;
     let mut out = Vec::with_capacity(n);
     for i in 0..n {
         let mut pair = [0.0; 2];
         for (slot, sign) in [(0usize, 1.0), (1, -1.0)] {
-            let (mut lp, mut rows) = bounded_lp(a, b, &s, 1);
-            rows[i][m] = -sign;
-            for row in &rows {
-                lp.row(row, Sense::Eq, 0.0);
+            let mut lp = s.simplex(1);
+            for k in 0..n {
+                lp.row(&s.row(k, 1, (k == i).then_some(-sign)), Sense::Eq, 0.0);
             }
-            let mut c = vec![0.0; m + 1];
-            c[m] = 1.0;
             lp.maximize(&c);
             let sol = lp.solve()?;
             pair[slot] = match sol.status {
@@ -191,9 +215,9 @@ pub fn capacities(a: &StructureMatrix, b: &ForceBounds) -> Result<Vec<[f64; 2]>>
 
 /// Whether `τ = Aᵀf` for some `f_min ≤ f ≤ f_max` (`tau`: n joint torques, N·m).
 pub fn reachable_bounded(a: &StructureMatrix, b: &ForceBounds, tau: &[f64]) -> Result<bool> {
-    let s = scales(a, b);
-    let (mut lp, rows) = bounded_lp(a, b, &s, 0);
-    for (i, row) in rows.iter().enumerate() {
+    let s = Program::new(a, b);
+    let mut lp = s.simplex(0);
+    for (i, row) in s.rows.iter().enumerate() {
         lp.row(row, Sense::Eq, tau[i] / s.joint[i]);
     }
     Ok(lp.solve()?.status == LpStatus::Optimal)
@@ -202,24 +226,19 @@ pub fn reachable_bounded(a: &StructureMatrix, b: &ForceBounds, tau: &[f64]) -> R
 /// [`capacities`] by clarabel (the reference).
 pub fn capacities_clarabel(a: &StructureMatrix, b: &ForceBounds) -> Result<Vec<[f64; 2]>> {
     let (m, n) = (a.m(), a.n());
-    let s = scales(a, b);
+    let s = Program::new(a, b);
+    let mut q = vec![0.0; m + 1];
+    q[m] = -1.0;
     let mut out = Vec::with_capacity(n);
     for i in 0..n {
         let mut pair = [0.0; 2];
         for (slot, sign) in [(0usize, 1.0), (1, -1.0)] {
             let mut lp = ConicProblem::new(m + 1);
-            let mut q = vec![0.0; m + 1];
-            q[m] = -1.0;
             lp.minimize(&q);
             for k in 0..n {
-                let mut row: Vec<f64> =
-                    (0..m).map(|j| a.get(j, k) * s.force / s.joint[k]).collect();
-                row.push(if k == i { -sign } else { 0.0 });
-                lp.eq(&row, 0.0);
+                lp.eq(&s.row(k, 1, (k == i).then_some(-sign)), 0.0);
             }
-            for j in 0..m {
-                lp.bound(j, b.f_min[j] / s.force, b.f_max[j] / s.force);
-            }
+            s.bound_conic(&mut lp);
             lp.bound(m, 0.0, f64::INFINITY);
             let sol = lp.solve()?;
             pair[slot] = match sol.status {
@@ -239,15 +258,11 @@ pub fn reachable_bounded_clarabel(
     b: &ForceBounds,
     tau: &[f64],
 ) -> Result<bool> {
-    let (m, n) = (a.m(), a.n());
-    let s = scales(a, b);
-    let mut lp = ConicProblem::new(m);
-    for (k, &t) in tau.iter().enumerate().take(n) {
-        let row: Vec<f64> = (0..m).map(|j| a.get(j, k) * s.force / s.joint[k]).collect();
-        lp.eq(&row, t / s.joint[k]);
+    let s = Program::new(a, b);
+    let mut lp = ConicProblem::new(a.m());
+    for (i, row) in s.rows.iter().enumerate() {
+        lp.eq(row, tau[i] / s.joint[i]);
     }
-    for j in 0..m {
-        lp.bound(j, b.f_min[j] / s.force, b.f_max[j] / s.force);
-    }
+    s.bound_conic(&mut lp);
     Ok(lp.solve()?.status == ConicStatus::Optimal)
 }
