@@ -348,7 +348,8 @@ fn outputs_are_checked_before_any_work() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// Every file of the report in `dir` but the measured `timing.json`, by name, with its bytes.
+/// Every file of the report in `dir` but the measured `timing.json` (whose time must be
+/// positive), by name, with its bytes.
 fn report_files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     let timing: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("timing.json")).unwrap()).unwrap();
@@ -356,17 +357,7 @@ fn report_files(dir: &Path) -> Vec<(String, Vec<u8>)> {
         timing["elapsed_seconds"].as_f64().unwrap() > 0.0,
         "{timing}"
     );
-    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.file_name().unwrap() != "timing.json")
-        .map(|p| {
-            let name = p.file_name().unwrap().to_string_lossy().into_owned();
-            (name, std::fs::read(&p).unwrap())
-        })
-        .collect();
-    v.sort();
-    v
+    crate::common::report_files(dir)
 }
 
 #[test]

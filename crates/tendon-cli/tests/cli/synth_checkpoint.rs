@@ -3,7 +3,7 @@
 //! byte for byte; a checkpoint of another configuration or a file that is not a checkpoint is
 //! refused with one line; a torn last record is cut off and its design redone.
 
-use crate::common::{refused, scratch, succeeded};
+use crate::common::{refused, report_files, scratch, succeeded};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -28,21 +28,6 @@ max_force = 400.0
 [rank]
 top = 4
 "#;
-
-/// Every file of the report in `dir` but the measured `timing.json`, with its bytes.
-fn report_files(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.file_name().unwrap() != "timing.json")
-        .map(|p| {
-            let name = p.file_name().unwrap().to_string_lossy().into_owned();
-            (name, std::fs::read(&p).unwrap())
-        })
-        .collect();
-    v.sort();
-    v
-}
 
 /// A small xorshift generator: the kill moments of a seed.
 struct Moments(u64);
