@@ -3,8 +3,9 @@
 //! programs of random poses at 5 × 4 and at the size of MyoSuite's hand, 39 tendons × 23 joints;
 //! the margin of Lemma 3 (closed form, simplex, clarabel); one pose of the batch against one
 //! `check`. After the groups it prints, measured in the same run on the same poses, the batch
-//! throughput at 5 × 4 on 1 and 2 threads against a loop of `check`, and the time of a 39 × 23
-//! stack of 10^4 poses with capacities. Run: `cargo bench -p tendon-benches --bench workspace`.
+//! throughput at 5 × 4 on 1 and 2 threads against a loop of `check`, the same right after the
+//! caller was busy (against the same work on rayon's pool, see `tendon_core::parallel`), and
+//! the time of a 39 × 23 stack of 10^4 poses with capacities. Run: `cargo bench -p tendon-benches --bench workspace`.
 //!
 //! The 39 × 23 poses are synthetic moment-arm matrices of that size (each tendon crosses 1 to 6
 //! consecutive joints with arms of 2-20 mm of either sign, as muscles of a hand do), unless the
@@ -222,6 +223,7 @@ fn summary() {
             .join("; ")
     );
     println!("{}", load());
+    after_a_busy_caller(&stack, loop_rate);
     let mut rng = StdRng::seed_from_u64(23);
     let (stack, b, origin) = large_stack(&mut rng, 10_000);
     let (m, n, poses) = (stack.m(), stack.n(), stack.len());
@@ -257,6 +259,63 @@ fn summary() {
         simplex * 1e6,
         clarabel * 1e6,
         clarabel / simplex
+    );
+    println!("{}", load());
+}
+
+/// The batch of 5000 poses right after the calling thread was busy for 200 ms (as after a
+/// Python loop), rounds alternating between the batch (scoped threads, the caller working too)
+/// and the same poses on rayon's global pool (`par_iter` over `analyze_pose`, whose workers
+/// slept meanwhile): wall time per pose, CPU/wall, and the batch's ratio to the loop of `check`.
+fn after_a_busy_caller(stack: &PoseStack, loop_rate: f64) {
+    use rayon::prelude::*;
+    let poses = 5000;
+    let part = PoseStack::new(
+        5,
+        4,
+        (0..poses).flat_map(|p| stack.pose(p).to_vec()).collect(),
+    )
+    .unwrap();
+    let busy = || {
+        let end = Instant::now() + std::time::Duration::from_millis(200);
+        while Instant::now() < end {
+            std::hint::spin_loop();
+        }
+    };
+    let timed = |f: &dyn Fn()| {
+        busy();
+        let (t, cpu) = (Instant::now(), cpu_seconds());
+        f();
+        let wall = t.elapsed().as_secs_f64();
+        (wall * 1e6 / poses as f64, (cpu_seconds() - cpu) / wall)
+    };
+    let (mut ours, mut pool) = (Vec::new(), Vec::new());
+    for _ in 0..7 {
+        ours.push(timed(&|| {
+            black_box(analyze_batch(&part, &BatchOptions::default(), &NoProgress).unwrap());
+        }));
+        pool.push(timed(&|| {
+            let r: Vec<_> = (0..poses)
+                .into_par_iter()
+                .with_min_len(64)
+                .map(|p| analyze_pose(&part.matrix(p), None, &[]).unwrap())
+                .collect();
+            black_box(r);
+        }));
+    }
+    let show = |v: &[(f64, f64)]| {
+        v.iter()
+            .map(|(us, busy)| format!("{us:.2} us/pose (CPU/wall {busy:.2})"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut rates: Vec<f64> = ours.iter().map(|(us, _)| 1e6 / us / loop_rate).collect();
+    rates.sort_by(f64::total_cmp);
+    println!(
+        "workspace summary: 5 x 4, {poses} poses after the caller was busy 200 ms: batch {}; rayon's pool {}; batch median {:.1}x the loop",
+        show(&ours),
+        show(&pool),
+        rates[rates.len() / 2]
     );
     println!("{}", load());
 }

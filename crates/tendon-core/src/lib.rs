@@ -24,6 +24,7 @@ pub mod lp;
 pub mod matrix;
 pub mod model;
 pub mod number;
+pub mod parallel;
 pub mod progress;
 pub mod tension;
 pub mod workspace;

@@ -31,7 +31,11 @@ fn float_array(
             "{what} must have {ndim} dimensions, got shape {shape:?}"
         )));
     }
-    Ok((shape, arr.as_array().iter().copied().collect()))
+    let data = match arr.as_slice() {
+        Ok(contiguous) => contiguous.to_vec(),
+        Err(_) => arr.as_array().iter().copied().collect(),
+    };
+    Ok((shape, data))
 }
 
 fn pairs_array<'py>(py: Python<'py>, rows: &[[f64; 2]]) -> Bound<'py, PyAny> {

@@ -195,14 +195,11 @@ pub fn margin_closed_form(a: &StructureMatrix) -> Option<Margin> {
 
 /// [`margin_closed_form`] from the cofactor vector `h` of the matrix.
 fn margin_of_cofactors(h: &[f64]) -> Option<Margin> {
-    let top = h.iter().fold(0.0f64, |t, x| t.max(x.abs()));
-    let lead = h.iter().copied().find(|x| x.abs() == top)?;
-    let h: Vec<f64> = h.iter().map(|x| x / lead).collect();
-    let low = h.iter().copied().fold(f64::INFINITY, f64::min);
+    let (lead, low) = lead_and_low(h)?;
     Some(if low > 0.0 {
         Margin {
             margin: low,
-            null_vector: h,
+            null_vector: h.iter().map(|x| x / lead).collect(),
         }
     } else {
         Margin {
@@ -210,6 +207,15 @@ fn margin_of_cofactors(h: &[f64]) -> Option<Margin> {
             null_vector: vec![0.0; h.len()],
         }
     })
+}
+
+/// The entry of `h` of largest magnitude (the first such) and `min_j h_j / lead`; `None` when
+/// `h` is empty or zero.
+fn lead_and_low(h: &[f64]) -> Option<(f64, f64)> {
+    let top = h.iter().fold(0.0f64, |t, x| t.max(x.abs()));
+    let lead = h.iter().copied().find(|x| x.abs() == top)?;
+    let low = h.iter().map(|x| x / lead).fold(f64::INFINITY, f64::min);
+    Some((lead, low))
 }
 
 /// Rank and margin of `a` (the equilibrated `Â` of a verdict), with the cofactor vector when
@@ -222,9 +228,10 @@ pub(crate) fn rank_and_margin(a: &StructureMatrix) -> Result<(usize, f64, Option
     if m == n + 1
         && let Some(h) = crate::linalg::cofactor_null_vector_flat(a.as_slice(), n)
         && crate::linalg::cofactors_prove_full_rank(a.as_slice(), n, &h)
-        && let Some(mg) = margin_of_cofactors(&h)
+        && let Some((_, low)) = lead_and_low(&h)
     {
-        return Ok((n, mg.margin, Some(h)));
+        // margin_of_cofactors' margin, without its null vector
+        return Ok((n, if low > 0.0 { low } else { 0.0 }, Some(h)));
     }
     let rank = rank_as_given(a);
     let margin = if rank == n { margin(a)?.margin } else { 0.0 };

@@ -9,7 +9,7 @@
 //! of `A`; vectors are mapped back to `A`'s units. When `Â` is a sign matrix up to round-off
 //! (a rescaled normalized structure), it is snapped to it and decided by the exact paths.
 
-use crate::linalg::{Equilibration, equilibrate};
+use crate::linalg::{Equilibration, equilibrate_row_major};
 use crate::matrix::StructureMatrix;
 
 /// Largest distance of an equilibrated entry from ±1 for the matrix to count as a rescaled sign
@@ -30,8 +30,8 @@ impl Scaled {
     /// scaled entries not all be finite (factors beyond the floating-point range), `a` is kept
     /// unscaled.
     pub fn new(a: &StructureMatrix) -> Self {
-        let dm = a.to_dmatrix();
-        let scaling = equilibrate(&dm);
+        let (m, n) = (a.m(), a.n());
+        let scaling = equilibrate_row_major(a.as_slice(), m, n);
         let unscaled = |a: &StructureMatrix| Scaled {
             hat: a.clone(),
             scaling: Equilibration {
@@ -42,14 +42,16 @@ impl Scaled {
         if scaling.is_identity() {
             return unscaled(a);
         }
-        let mut hat = scaling.apply(&dm);
+        let mut hat = scaling.apply_row_major(a.as_slice(), m, n);
         let near_sign = hat
             .iter()
             .all(|&x| x == 0.0 || (x.abs() - 1.0).abs() <= SNAP_TOL);
         if near_sign {
-            hat.apply(|x| *x = if *x == 0.0 { 0.0 } else { x.signum() });
+            for x in &mut hat {
+                *x = if *x == 0.0 { 0.0 } else { x.signum() };
+            }
         }
-        match StructureMatrix::from_dmatrix(&hat) {
+        match StructureMatrix::from_row_major(m, n, hat) {
             Ok(hat) => Scaled { hat, scaling },
             Err(_) => unscaled(a),
         }

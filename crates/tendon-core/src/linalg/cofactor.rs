@@ -2,7 +2,9 @@
 //! det A₋ₖ` (A without row k). Expanding the determinant of `[A | a_i]` (a repeated column,
 //! so zero) along its last column gives `Σ_k h_k a_ki = 0`, i.e. `Aᵀh = 0`; `h ≠ 0` iff rank
 //! A = n, and then h spans the null space of Aᵀ. Used by the closed-form margin of Ludvig's
-//! Lemma 3 ([`crate::feasibility::lp::margin_closed_form`]).
+//! Lemma 3 ([`crate::feasibility::lp::margin_closed_form`]); with the particular solutions of
+//! `Aᵀf = e_i` ([`unit_solutions`]) it gives every solution line of Algorithm 2's equations
+//! (the workspace batch's blocked directions).
 
 /// Largest n for which [`cofactor_null_vector`] is used (m determinants of n × n cost
 /// O(n⁴); beyond it an LP is cheaper).
@@ -25,32 +27,126 @@ pub fn cofactor_null_vector_flat(data: &[f64], n: usize) -> Option<Vec<f64>> {
     if n == 0 || n > MAX_COFACTOR_JOINTS || data.len() != (n + 1) * n {
         return None;
     }
-    let m = n + 1;
-    let row = |j: usize| &data[j * n..(j + 1) * n];
+    // one monomorphized copy per n: the loops unroll and the minors live on the stack
+    match n {
+        1 => cofactors::<1>(data),
+        2 => cofactors::<2>(data),
+        3 => cofactors::<3>(data),
+        4 => cofactors::<4>(data),
+        5 => cofactors::<5>(data),
+        6 => cofactors::<6>(data),
+        7 => cofactors::<7>(data),
+        _ => cofactors::<8>(data),
+    }
+}
+
+/// [`cofactor_null_vector_flat`] for `N` joints (`data` has (N + 1) · N entries).
+fn cofactors<const N: usize>(data: &[f64]) -> Option<Vec<f64>> {
+    let m = N + 1;
+    let row = |j: usize| -> [f64; N] { data[j * N..(j + 1) * N].try_into().expect("N entries") };
     let mut norms = [0.0f64; MAX_COFACTOR_JOINTS + 1];
     for (j, norm) in norms.iter_mut().enumerate().take(m) {
         *norm = row(j).iter().map(|x| x * x).sum::<f64>().sqrt();
     }
     let mut scale = 0.0f64;
     let mut h = Vec::with_capacity(m);
-    let mut work = [0.0f64; MAX_COFACTOR_JOINTS * MAX_COFACTOR_JOINTS];
-    let work = &mut work[..n * n];
     for k in 0..m {
         let mut bound = 1.0;
+        let mut work = [[0.0f64; N]; N];
         let mut r = 0;
         for (j, &norm) in norms.iter().enumerate().take(m) {
             if j != k {
-                work[r * n..(r + 1) * n].copy_from_slice(row(j));
+                work[r] = row(j);
                 bound *= norm;
                 r += 1;
             }
         }
         scale = scale.max(bound);
-        let det = determinant(work, n);
+        let det = determinant(&mut work);
         h.push(if k % 2 == 0 { det } else { -det });
     }
     let top = h.iter().fold(0.0f64, |t, x| t.max(x.abs()));
     (top > 1e-10 * scale).then_some(h)
+}
+
+/// The solutions `f⁰_i` of `Aᵀf = e_i` with `f_k = 0`, i = 1..n, of the (n + 1) × n row-major
+/// `data` (n ≤ [`MAX_COFACTOR_JOINTS`]): A without row k is inverted by Gauss-Jordan
+/// elimination with partial pivoting on the stack. Row i of `out` (n rows of n + 1) is
+/// `f⁰_i`. `false` (and `out` unspecified) for other shapes or a zero pivot.
+pub fn unit_solutions(data: &[f64], n: usize, k: usize, out: &mut [f64]) -> bool {
+    let m = n + 1;
+    if n == 0 || n > MAX_COFACTOR_JOINTS || data.len() != m * n || k >= m || out.len() != n * m {
+        return false;
+    }
+    match n {
+        1 => unit_solutions_of::<1>(data, k, out),
+        2 => unit_solutions_of::<2>(data, k, out),
+        3 => unit_solutions_of::<3>(data, k, out),
+        4 => unit_solutions_of::<4>(data, k, out),
+        5 => unit_solutions_of::<5>(data, k, out),
+        6 => unit_solutions_of::<6>(data, k, out),
+        7 => unit_solutions_of::<7>(data, k, out),
+        _ => unit_solutions_of::<8>(data, k, out),
+    }
+}
+
+/// [`unit_solutions`] for `N` joints.
+fn unit_solutions_of<const N: usize>(data: &[f64], k: usize, out: &mut [f64]) -> bool {
+    let m = N + 1;
+    // [Bᵀ | X] with B = A without row k (column c of Bᵀ is row rows[c] of A) and X = I,
+    // reduced to [I | B⁻ᵀ]
+    let mut rows = [0usize; N];
+    for (c, j) in (0..m).filter(|&j| j != k).enumerate() {
+        rows[c] = j;
+    }
+    let mut t = [[0.0f64; N]; N];
+    let mut x = [[0.0f64; N]; N];
+    for r in 0..N {
+        for c in 0..N {
+            t[r][c] = data[rows[c] * N + r];
+        }
+        x[r][r] = 1.0;
+    }
+    for c in 0..N {
+        let mut p = c;
+        for r in c + 1..N {
+            if t[r][c].abs() > t[p][c].abs() {
+                p = r;
+            }
+        }
+        if t[p][c] == 0.0 {
+            return false;
+        }
+        t.swap(p, c);
+        x.swap(p, c);
+        let inv = 1.0 / t[c][c];
+        for v in &mut t[c][c..] {
+            *v *= inv;
+        }
+        for v in &mut x[c] {
+            *v *= inv;
+        }
+        let (tc, xc) = (t[c], x[c]);
+        for r in 0..N {
+            let f = t[r][c];
+            if r != c && f != 0.0 {
+                for q in c..N {
+                    t[r][q] -= f * tc[q];
+                }
+                for q in 0..N {
+                    x[r][q] -= f * xc[q];
+                }
+            }
+        }
+    }
+    // f⁰_i[rows[c]] = X[c][i]
+    out.fill(0.0);
+    for i in 0..N {
+        for c in 0..N {
+            out[i * m + rows[c]] = x[c][i];
+        }
+    }
+    true
 }
 
 /// Whether the cofactors `h` ([`cofactor_null_vector_flat`]) of the (n + 1) × n row-major
@@ -58,15 +154,18 @@ pub fn cofactor_null_vector_flat(data: &[f64], n: usize) -> Option<Vec<f64>> {
 /// [`super::rank_tolerance`]) without an SVD: σ_n(A) ≥ σ_n(A₋ₖ) (a row more never lowers the
 /// smallest singular value) ≥ |det A₋ₖ| / ‖A₋ₖ‖_F^{n−1} (as |det B| = Π σ_i(B) ≤ σ_n(B)
 /// σ_1(B)^{n−1}), while σ_max ≤ ‖A‖_F. The bound must clear twice the tolerance, so that an
-/// SVD's round-off (about 1e-15 σ_max) cannot take its σ_n below it. `false` says nothing.
+/// SVD's round-off (about 1e-15 σ_max) cannot take its σ_n below it. `false` says nothing
+/// (and is the answer for n > [`MAX_COFACTOR_JOINTS`]).
 pub fn cofactors_prove_full_rank(data: &[f64], n: usize, h: &[f64]) -> bool {
     let m = n + 1;
-    if n == 0 || data.len() != m * n || h.len() != m {
+    if n == 0 || n > MAX_COFACTOR_JOINTS || data.len() != m * n || h.len() != m {
         return false;
     }
-    let sq: Vec<f64> = (0..m)
-        .map(|j| data[j * n..(j + 1) * n].iter().map(|x| x * x).sum())
-        .collect();
+    let mut sq = [0.0f64; MAX_COFACTOR_JOINTS + 1];
+    for (j, s) in sq.iter_mut().enumerate().take(m) {
+        *s = data[j * n..(j + 1) * n].iter().map(|x| x * x).sum();
+    }
+    let sq = &sq[..m];
     let total: f64 = sq.iter().sum();
     let tol = super::rank_tolerance(m, n, total.sqrt());
     (0..m).any(|k| {
@@ -80,30 +179,32 @@ pub fn cofactors_prove_full_rank(data: &[f64], n: usize, h: &[f64]) -> bool {
     })
 }
 
-/// The determinant of the row-major n × n matrix `a` (overwritten) by Gaussian elimination
-/// with partial pivoting.
-fn determinant(a: &mut [f64], n: usize) -> f64 {
+/// The determinant of the N × N matrix `a` (rows; overwritten) by Gaussian elimination with
+/// partial pivoting (the last of equally large pivots).
+fn determinant<const N: usize>(a: &mut [[f64; N]; N]) -> f64 {
     let mut det = 1.0;
-    for c in 0..n {
-        let p = (c..n)
-            .max_by(|&x, &y| a[x * n + c].abs().total_cmp(&a[y * n + c].abs()))
-            .expect("c < n");
-        let pivot = a[p * n + c];
+    for c in 0..N {
+        let mut p = c;
+        for r in c + 1..N {
+            if a[r][c].abs() >= a[p][c].abs() {
+                p = r;
+            }
+        }
+        let pivot = a[p][c];
         if pivot == 0.0 {
             return 0.0;
         }
         if p != c {
-            for k in 0..n {
-                a.swap(p * n + k, c * n + k);
-            }
+            a.swap(p, c);
             det = -det;
         }
         det *= pivot;
-        for r in c + 1..n {
-            let f = a[r * n + c] / pivot;
+        let top = a[c];
+        for row in a.iter_mut().skip(c + 1) {
+            let f = row[c] / pivot;
             if f != 0.0 {
-                for k in c..n {
-                    a[r * n + k] -= f * a[c * n + k];
+                for k in c..N {
+                    row[k] -= f * top[k];
                 }
             }
         }
@@ -198,5 +299,36 @@ mod tests {
             proven += usize::from(cofactors_prove_full_rank(&data, n, &h));
         }
         assert!(proven >= 990, "only {proven} of 1000 proven");
+    }
+
+    /// `Aᵀ f⁰_i = e_i` with `f⁰_i[k] = 0`.
+    #[test]
+    fn unit_solutions_solve_the_unit_torques() {
+        use rand::{Rng, SeedableRng, rngs::StdRng};
+        let mut rng = StdRng::seed_from_u64(7);
+        for _ in 0..200 {
+            let n = rng.random_range(1..=MAX_COFACTOR_JOINTS);
+            let m = n + 1;
+            let data: Vec<f64> = (0..m * n).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let k = rng.random_range(0..m);
+            let mut out = vec![0.0; n * m];
+            assert!(unit_solutions(&data, n, k, &mut out));
+            for i in 0..n {
+                let f = &out[i * m..(i + 1) * m];
+                assert_eq!(f[k], 0.0);
+                for c in 0..n {
+                    let tau: f64 = (0..m).map(|j| data[j * n + c] * f[j]).sum();
+                    let want = if c == i { 1.0 } else { 0.0 };
+                    let size = f.iter().fold(1.0f64, |t, x| t.max(x.abs()));
+                    assert!((tau - want).abs() < 1e-12 * size, "{tau} vs {want}");
+                }
+            }
+        }
+        assert!(!unit_solutions(
+            &[1.0, 2.0, 2.0, 4.0, 0.0, 0.0],
+            2,
+            2,
+            &mut [0.0; 6]
+        ));
     }
 }

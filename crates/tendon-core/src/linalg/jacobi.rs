@@ -22,22 +22,36 @@ fn rotated_columns(data: &[f64], m: usize, n: usize) -> Option<Vec<f64>> {
             w[c * m + r] = data[r * n + c];
         }
     }
-    // ‖a_p‖², ‖a_q‖² and a_p·a_q in one pass over the two columns
-    let grams = |w: &[f64], p: usize, q: usize| -> (f64, f64, f64) {
-        let (a, b) = (&w[p * m..(p + 1) * m], &w[q * m..(q + 1) * m]);
-        let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
-        for (x, y) in a.iter().zip(b) {
-            alpha += x * x;
-            beta += y * y;
-            gamma += x * y;
-        }
-        (alpha, beta, gamma)
-    };
+    // up to 10 rows a copy of the sweeps for that column length (unrolled, no bounds checks;
+    // the same operations in the same order, so the same values bit for bit)
+    macro_rules! fixed {
+        ($($k:literal)*) => {
+            match m {
+                $($k => sweeps::<$k>(&mut w, m, n),)*
+                _ => sweeps::<0>(&mut w, m, n),
+            }
+        };
+    }
+    fixed!(1 2 3 4 5 6 7 8 9 10).then_some(w)
+}
+
+/// Jacobi sweeps over the n columns of `w` (column-major, m rows; `M` = m when not 0) until no
+/// pair needs a rotation (`true`), or [`MAX_SWEEPS`] or a degenerate rotation (`false`).
+fn sweeps<const M: usize>(w: &mut [f64], m: usize, n: usize) -> bool {
+    let m = if M > 0 { M } else { m };
     for _ in 0..MAX_SWEEPS {
         let mut rotated = false;
         for p in 0..n {
             for q in p + 1..n {
-                let (alpha, beta, gamma) = grams(&w, p, q);
+                let (left, right) = w.split_at_mut(q * m);
+                let (a, b) = (&mut left[p * m..p * m + m], &mut right[..m]);
+                // ‖a_p‖², ‖a_q‖² and a_p·a_q in one pass over the two columns
+                let (mut alpha, mut beta, mut gamma) = (0.0f64, 0.0f64, 0.0f64);
+                for (x, y) in a.iter().zip(b.iter()) {
+                    alpha += x * x;
+                    beta += y * y;
+                    gamma += x * y;
+                }
                 if gamma == 0.0 || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt() {
                     continue;
                 }
@@ -46,13 +60,11 @@ fn rotated_columns(data: &[f64], m: usize, n: usize) -> Option<Vec<f64>> {
                 let zeta = (beta - alpha) / (2.0 * gamma);
                 let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
                 if t == 0.0 || !t.is_finite() {
-                    return None;
+                    return false;
                 }
                 rotated = true;
                 let c = 1.0 / (1.0 + t * t).sqrt();
                 let s = c * t;
-                let (left, right) = w.split_at_mut(q * m);
-                let (a, b) = (&mut left[p * m..(p + 1) * m], &mut right[..m]);
                 for (x, y) in a.iter_mut().zip(b.iter_mut()) {
                     let (u, v) = (*x, *y);
                     *x = c * u - s * v;
@@ -61,10 +73,10 @@ fn rotated_columns(data: &[f64], m: usize, n: usize) -> Option<Vec<f64>> {
             }
         }
         if !rotated {
-            return Some(w);
+            return true;
         }
     }
-    None
+    false
 }
 
 /// The order of the columns by decreasing norm (`norms[order[0]]` the largest; ties keep the
@@ -107,6 +119,19 @@ pub fn singular_values_jacobi(data: &[f64], rows: usize, cols: usize) -> Option<
     let w = rotated_columns(tall, m, n)?;
     let s = norms(&w, m, n);
     Some(descending(&s).into_iter().map(|k| s[k]).collect())
+}
+
+/// The smallest singular value σ_n of the row-major tall `rows` × `cols` matrix `data` (rows ≥
+/// cols ≥ 1): the last of [`singular_values_jacobi`], bit for bit, without sorting the others.
+/// `None` for other shapes or sweeps that do not converge.
+pub fn smallest_singular_value_jacobi(data: &[f64], rows: usize, cols: usize) -> Option<f64> {
+    if data.len() != rows * cols || cols == 0 || rows < cols {
+        return None;
+    }
+    let w = rotated_columns(data, rows, cols)?;
+    w.chunks_exact(rows)
+        .map(|c| c.iter().map(|x| x * x).sum::<f64>().sqrt())
+        .min_by(f64::total_cmp)
 }
 
 /// The thin SVD of a tall `j` (m × n, m ≥ n ≥ 1): the singular values, decreasing, and U's
@@ -164,6 +189,9 @@ mod tests {
             let ours = singular_values_jacobi(&data, rows, cols).unwrap();
             prop_assert_eq!(ours.len(), rows.min(cols));
             prop_assert!(ours.windows(2).all(|w| w[0] >= w[1]));
+            if rows >= cols {
+                prop_assert_eq!(smallest_singular_value_jacobi(&data, rows, cols), ours.last().copied());
+            }
             let tall = if rows >= cols { a.clone() } else { a.transpose() };
             let (t, u) = thin_svd_jacobi(&tall).unwrap();
             prop_assert_eq!(&t, &ours);

@@ -16,10 +16,13 @@ pub mod kernels;
 pub mod rank;
 pub mod scaling;
 
-pub use cofactor::{cofactor_null_vector, cofactor_null_vector_flat, cofactors_prove_full_rank};
-pub use jacobi::{singular_values_jacobi, thin_svd_jacobi};
+pub use cofactor::{
+    MAX_COFACTOR_JOINTS, cofactor_null_vector, cofactor_null_vector_flat,
+    cofactors_prove_full_rank, unit_solutions,
+};
+pub use jacobi::{singular_values_jacobi, smallest_singular_value_jacobi, thin_svd_jacobi};
 pub use rank::{
     RELATIVE, column_basis, null_space, pseudo_inverse, rank, rank_of_singular_values,
     rank_tolerance,
 };
-pub use scaling::{Equilibration, equilibrate};
+pub use scaling::{Equilibration, equilibrate, equilibrate_row_major};

@@ -36,34 +36,87 @@ impl Equilibration {
 
     /// `Â = D_r A D_c`.
     pub fn apply(&self, a: &DMatrix<f64>) -> DMatrix<f64> {
-        // log₂ of each factor once (the same values an entry-by-entry log₂ gives)
-        let rows: Vec<f64> = self.rows.iter().map(|d| d.log2()).collect();
+        let (m, n) = a.shape();
+        let data: Vec<f64> = a.transpose().as_slice().to_vec();
+        DMatrix::from_row_slice(m, n, &self.apply_row_major(&data, m, n))
+    }
+
+    /// `Â = D_r A D_c` of the row-major m × n entries `data` (row-major). When every entry and
+    /// factor lies within 2^±300, `d_r · a · d_c` as products (no intermediate can leave the
+    /// normal range); otherwise `a · 2^(log₂ d_r + log₂ d_c)`, which cannot overflow or
+    /// underflow on the way when the factors are far apart (the product of all three is of
+    /// order 1 for an equilibrated entry).
+    pub fn apply_row_major(&self, data: &[f64], m: usize, n: usize) -> Vec<f64> {
+        debug_assert_eq!(data.len(), m * n);
+        let safe = |x: f64| x == 0.0 || (SAFE_LOW..=SAFE_HIGH).contains(&x.abs());
+        let mut out = Vec::with_capacity(m * n);
+        if data
+            .iter()
+            .chain(&self.rows)
+            .chain(&self.cols)
+            .all(|&x| safe(x))
+        {
+            for (row, &dr) in data.chunks_exact(n).zip(&self.rows) {
+                for (&x, &dc) in row.iter().zip(&self.cols) {
+                    out.push(x * dr * dc);
+                }
+            }
+            return out;
+        }
+        // log₂ of each factor once
         let cols: Vec<f64> = self.cols.iter().map(|d| d.log2()).collect();
-        DMatrix::from_fn(a.nrows(), a.ncols(), |i, j| {
-            scaled(a[(i, j)], rows[i], cols[j])
-        })
+        for (row, &dr) in data.chunks_exact(n).zip(&self.rows) {
+            let lr = dr.log2();
+            for (&x, &lc) in row.iter().zip(&cols) {
+                out.push(if x == 0.0 { 0.0 } else { x * (lr + lc).exp2() });
+            }
+        }
+        out
     }
 }
 
-/// `d_r · a · d_c` from `log₂ d_r` and `log₂ d_c`, computed without an intermediate overflow or
-/// underflow when the factors are far apart (the product of all three is of order 1 for an
-/// equilibrated entry).
-fn scaled(a: f64, log_r: f64, log_c: f64) -> f64 {
-    if a == 0.0 {
-        0.0
-    } else {
-        a * (log_r + log_c).exp2()
-    }
-}
+/// 2^−300 and 2^300: products of three numbers within them stay normal.
+const SAFE_LOW: f64 = 4.909093465297727e-91;
+const SAFE_HIGH: f64 = 2.037035976334486e90;
 
 /// The geometric-mean equilibration of `a` (see the module docs). Zero rows and columns get
 /// factor 1.
 pub fn equilibrate(a: &DMatrix<f64>) -> Equilibration {
     let (m, n) = a.shape();
-    let log = |i: usize, j: usize| {
-        let v = a[(i, j)];
-        (v != 0.0).then(|| v.abs().log2())
-    };
+    let data: Vec<f64> = a.transpose().as_slice().to_vec();
+    equilibrate_row_major(&data, m, n)
+}
+
+/// [`equilibrate`] of the row-major m × n entries `data`. A matrix without zero entries (one
+/// block) has the solution in closed form, `γ_j = (cs₀ − cs_j)/m` (`cs_j` = Σ_i log₂|a_ij|,
+/// γ₀ = 0 pinned) and ρ as below; others go through the normal equations.
+pub fn equilibrate_row_major(data: &[f64], m: usize, n: usize) -> Equilibration {
+    debug_assert_eq!(data.len(), m * n);
+    if m > 0 && n > 0 && data.iter().all(|&x| x != 0.0) {
+        // rows, cols: Σ log₂|a| of each row and column, then the exponents, then the factors
+        let mut rows = vec![0.0; m];
+        let mut cols = vec![0.0; n];
+        for (row, rs) in data.chunks_exact(n).zip(&mut rows) {
+            for (x, cs) in row.iter().zip(&mut cols) {
+                let l = x.abs().log2();
+                *rs += l;
+                *cs += l;
+            }
+        }
+        let first = cols[0];
+        for g in &mut cols {
+            *g = (first - *g) / m as f64;
+        }
+        let sum: f64 = cols.iter().sum();
+        for r in &mut rows {
+            *r = (-*r - sum) / n as f64;
+        }
+        for x in rows.iter_mut().chain(&mut cols) {
+            *x = x.exp2();
+        }
+        return Equilibration { rows, cols };
+    }
+    let nonzero = |i: usize, j: usize| data[i * n + j] != 0.0;
     // Row sums: count and Σ log₂|a| of the nonzero entries.
     let mut row_count = vec![0usize; m];
     let mut row_sum = vec![0.0; m];
@@ -71,7 +124,9 @@ pub fn equilibrate(a: &DMatrix<f64>) -> Equilibration {
     let mut col_sum = vec![0.0; n];
     for i in 0..m {
         for j in 0..n {
-            if let Some(l) = log(i, j) {
+            let v = data[i * n + j];
+            if v != 0.0 {
+                let l = v.abs().log2();
                 row_count[i] += 1;
                 row_sum[i] += l;
                 col_count[j] += 1;
@@ -79,6 +134,34 @@ pub fn equilibrate(a: &DMatrix<f64>) -> Equilibration {
             }
         }
     }
+    let gamma = normal_equations(data, m, n, &row_count, &row_sum, &col_count, &col_sum);
+    let rho: Vec<f64> = (0..m)
+        .map(|i| {
+            if row_count[i] == 0 {
+                return 0.0;
+            }
+            let sum: f64 = (0..n).filter(|&j| nonzero(i, j)).map(|j| gamma[j]).sum();
+            (-row_sum[i] - sum) / row_count[i] as f64
+        })
+        .collect();
+    Equilibration {
+        rows: rho.iter().map(|&x| x.exp2()).collect(),
+        cols: gamma.iter().map(|&x| x.exp2()).collect(),
+    }
+}
+
+/// γ of [`equilibrate_row_major`] from the normal equations, given the rows' and columns'
+/// nonzero counts and sums of log₂|a|.
+fn normal_equations(
+    data: &[f64],
+    m: usize,
+    n: usize,
+    row_count: &[usize],
+    row_sum: &[f64],
+    col_count: &[usize],
+    col_sum: &[f64],
+) -> Vec<f64> {
+    let nonzero = |i: usize, j: usize| data[i * n + j] != 0.0;
     // Normal equations: row i: c_i ρ_i + Σ_{j ∈ i} γ_j = −rs_i; column j: Σ_{i ∋ j} ρ_i +
     // c_j γ_j = −cs_j. Eliminate ρ_i = (−rs_i − Σ_{j ∈ i} γ_j)/c_i:
     // S γ = r with S_jk = c_j δ_jk − Σ_{i ∋ j,k} 1/c_i and r_j = −cs_j + Σ_{i ∋ j} rs_i / c_i.
@@ -94,7 +177,7 @@ pub fn equilibrate(a: &DMatrix<f64>) -> Equilibration {
             continue;
         }
         support.clear();
-        support.extend((0..n).filter(|&j| a[(i, j)] != 0.0));
+        support.extend((0..n).filter(|&j| nonzero(i, j)));
         let w = 1.0 / row_count[i] as f64;
         for &j in &support {
             r[j] += row_sum[i] * w;
@@ -108,7 +191,7 @@ pub fn equilibrate(a: &DMatrix<f64>) -> Equilibration {
     let mut block = UnionFind::new(n);
     for i in 0..m {
         let mut first = None;
-        for j in (0..n).filter(|&j| a[(i, j)] != 0.0) {
+        for j in (0..n).filter(|&j| nonzero(i, j)) {
             match first {
                 None => first = Some(j),
                 Some(f) => block.union(f, j),
@@ -120,24 +203,11 @@ pub fn equilibrate(a: &DMatrix<f64>) -> Equilibration {
             s[(j, j)] += 1.0;
         }
     }
-    let gamma = match Cholesky::new(s) {
-        Some(ch) => ch.solve(&r),
+    match Cholesky::new(s) {
+        Some(ch) => ch.solve(&r).as_slice().to_vec(),
         // The pinned Schur complement is positive definite in exact arithmetic; should round-off
         // defeat the factorization, the matrix is left unscaled.
-        None => DVector::zeros(n),
-    };
-    let rho: Vec<f64> = (0..m)
-        .map(|i| {
-            if row_count[i] == 0 {
-                return 0.0;
-            }
-            let sum: f64 = (0..n).filter(|&j| a[(i, j)] != 0.0).map(|j| gamma[j]).sum();
-            (-row_sum[i] - sum) / row_count[i] as f64
-        })
-        .collect();
-    Equilibration {
-        rows: rho.iter().map(|&x| x.exp2()).collect(),
-        cols: gamma.iter().map(|&x| x.exp2()).collect(),
+        None => vec![0.0; n],
     }
 }
 
@@ -216,5 +286,60 @@ mod tests {
         let hat = equilibrate(&a).apply(&a);
         let eq7 = DMatrix::from_row_slice(3, 2, &[1.0, 1.0, -1.0, 1.0, 0.0, -1.0]);
         assert!((hat - eq7).abs().max() < 1e-12);
+    }
+
+    proptest::proptest! {
+        /// The closed form of a matrix without zeros equals the normal equations' solution.
+        #[test]
+        fn dense_closed_form_equals_the_normal_equations(
+            m in 1usize..=9,
+            n in 1usize..=7,
+            seed in proptest::prelude::any::<u64>(),
+        ) {
+            use rand::{Rng, SeedableRng, rngs::StdRng};
+            let mut rng = StdRng::seed_from_u64(seed);
+            let data: Vec<f64> = (0..m * n)
+                .map(|_| {
+                    let x: f64 = rng.random_range(0.1..1.0) * 10f64.powf(rng.random_range(-6.0..6.0));
+                    if rng.random_bool(0.5) { x } else { -x }
+                })
+                .collect();
+            let eq = equilibrate_row_major(&data, m, n);
+            let (mut rc, mut rs, mut cc, mut cs) = (vec![0; m], vec![0.0; m], vec![0; n], vec![0.0; n]);
+            for i in 0..m {
+                for j in 0..n {
+                    let l = data[i * n + j].abs().log2();
+                    rc[i] += 1;
+                    rs[i] += l;
+                    cc[j] += 1;
+                    cs[j] += l;
+                }
+            }
+            let gamma = normal_equations(&data, m, n, &rc, &rs, &cc, &cs);
+            for (g, d) in gamma.iter().zip(&eq.cols) {
+                proptest::prop_assert!((g - d.log2()).abs() <= 1e-9 * (1.0 + g.abs()), "{gamma:?} vs {:?}", eq.cols);
+            }
+            // Â's rows and columns have log-means 0
+            let hat = eq.apply_row_major(&data, m, n);
+            for i in 0..m {
+                let mean: f64 = (0..n).map(|j| hat[i * n + j].abs().log2()).sum::<f64>() / n as f64;
+                proptest::prop_assert!(mean.abs() < 1e-9, "row {i}: {mean}");
+            }
+            for j in 0..n {
+                let mean: f64 = (0..m).map(|i| hat[i * n + j].abs().log2()).sum::<f64>() / m as f64;
+                proptest::prop_assert!(mean.abs() < 1e-9, "column {j}: {mean}");
+            }
+        }
+    }
+
+    /// Factors beyond 2^±300 take the logarithmic path: no overflow on the way.
+    #[test]
+    fn extreme_factors_do_not_overflow() {
+        let a = DMatrix::from_row_slice(2, 2, &[1e300, 1e-300, 1e-300, 1.0]);
+        let eq = equilibrate(&a);
+        let hat = eq.apply(&a);
+        assert!(hat.iter().all(|x| x.is_finite() && *x != 0.0), "{hat}");
+        let prod: f64 = hat.iter().map(|x| x.abs().log2()).sum();
+        assert!(prod.abs() < 1e-6, "{hat}");
     }
 }

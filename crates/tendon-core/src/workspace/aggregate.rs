@@ -63,18 +63,16 @@ pub fn summarize(poses: &[PoseResult], m: usize, n: usize, threads: usize) -> Su
     let count = poses.len() as f64;
     let fraction = |k: usize| k as f64 / count;
     let feasible = poses.iter().filter(|p| p.feasible).count();
-    let direction_fraction = (0..n)
-        .map(|i| {
-            let mut pair = [0.0; 2];
-            for (slot, sign) in [(0usize, 1i8), (1, -1)] {
-                let driven = poses
-                    .iter()
-                    .filter(|p| !p.blocked.contains(&(i, sign)))
-                    .count();
-                pair[slot] = fraction(driven);
-            }
-            pair
-        })
+    // poses in which each direction is blocked (a pose lists a direction at most once)
+    let mut blocked = vec![[0usize; 2]; n];
+    for p in poses {
+        for &(i, sign) in &p.blocked {
+            blocked[i][usize::from(sign < 0)] += 1;
+        }
+    }
+    let direction_fraction = blocked
+        .iter()
+        .map(|b| [fraction(poses.len() - b[0]), fraction(poses.len() - b[1])])
         .collect();
     let mean = |f: &dyn Fn(&PoseResult) -> f64| poses.iter().map(f).sum::<f64>() / count;
     let min = |f: &dyn Fn(&PoseResult) -> f64| poses.iter().map(f).fold(f64::INFINITY, f64::min);

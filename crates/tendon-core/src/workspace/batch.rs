@@ -10,8 +10,8 @@ use crate::dexterity::dexterity;
 use crate::error::{Result, TendonError};
 use crate::feasibility::{ReasonKind, verdict};
 use crate::matrix::StructureMatrix;
+use crate::parallel::ordered_map;
 use crate::progress::Progress;
-use rayon::prelude::*;
 use serde::Serialize;
 
 /// P structure matrices of one shape m × n, stored pose after pose, each row-major (rows =
@@ -253,12 +253,12 @@ fn clearly_driven(a: &StructureMatrix, b: &ForceBounds, c: &[[f64; 2]]) -> Optio
 }
 
 /// The smallest singular value σ_n of `a` (m ≥ n), by the one-sided Jacobi of `dexterity`
-/// ([`crate::linalg::singular_values_jacobi`], the same σ bit for bit), nalgebra's SVD should
-/// its sweeps not converge.
+/// ([`crate::linalg::smallest_singular_value_jacobi`], the same σ bit for bit), nalgebra's SVD
+/// should its sweeps not converge.
 fn sigma_n(a: &StructureMatrix) -> f64 {
     let (m, n) = (a.m(), a.n());
-    match crate::linalg::singular_values_jacobi(a.as_slice(), m, n) {
-        Some(s) => s[n - 1],
+    match crate::linalg::smallest_singular_value_jacobi(a.as_slice(), m, n) {
+        Some(s) => s,
         None => a.to_dmatrix().svd(true, false).singular_values[n - 1],
     }
 }
@@ -300,40 +300,36 @@ pub fn analyze_batch(
             "required torques are tested within force bounds: give f_min and f_max".into(),
         ));
     }
-    let work = || -> (usize, Vec<Result<Vec<PoseResult>>>) {
-        progress.start("poses", stack.len() as u64);
-        let chunks = (0..stack.len().div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                let range = c * CHUNK..((c + 1) * CHUNK).min(stack.len());
-                let out = range
-                    .clone()
-                    .map(|p| {
-                        analyze_pose(&stack.matrix(p), options.bounds.as_ref(), &options.required)
-                            .map_err(|e| match e {
-                                TendonError::Solver(msg) => {
-                                    TendonError::Solver(format!("pose {p} (0-based): {msg}"))
-                                }
-                                other => other,
-                            })
-                    })
-                    .collect::<Result<Vec<_>>>();
-                progress.advance(range.len() as u64);
-                out
+    // All cores unless a count is given (rayon's, which honours RAYON_NUM_THREADS); the work on
+    // scoped threads with the caller among them (crate::parallel says why not rayon's pool).
+    let threads = match options.threads {
+        Some(0) => {
+            return Err(TendonError::InvalidArgument(
+                "threads must be at least 1".into(),
+            ));
+        }
+        Some(t) => t,
+        None => rayon::current_num_threads(),
+    };
+    progress.start("poses", stack.len() as u64);
+    let chunks = ordered_map(stack.len().div_ceil(CHUNK), threads, |c| {
+        let range = c * CHUNK..((c + 1) * CHUNK).min(stack.len());
+        let out = range
+            .clone()
+            .map(|p| {
+                analyze_pose(&stack.matrix(p), options.bounds.as_ref(), &options.required).map_err(
+                    |e| match e {
+                        TendonError::Solver(msg) => {
+                            TendonError::Solver(format!("pose {p} (0-based): {msg}"))
+                        }
+                        other => other,
+                    },
+                )
             })
-            .collect();
-        (rayon::current_num_threads(), chunks)
-    };
-    // All cores: rayon's global pool, whose threads stay warm between calls; a count: a pool
-    // of its own.
-    let (threads, chunks) = match options.threads {
-        None => work(),
-        Some(t) => rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
-            .build()
-            .map_err(|e| TendonError::InvalidArgument(format!("thread pool: {e}")))?
-            .install(work),
-    };
+            .collect::<Result<Vec<_>>>();
+        progress.advance(range.len() as u64);
+        out
+    });
     let mut poses = Vec::with_capacity(stack.len());
     for chunk in chunks {
         poses.extend(chunk?);

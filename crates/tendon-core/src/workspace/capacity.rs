@@ -78,30 +78,28 @@ pub fn blocked_closed_form(a: &StructureMatrix) -> Option<Vec<(usize, i8)>> {
 /// ([`crate::linalg::cofactor_null_vector_flat`]), as a verdict of `a` found it.
 pub fn blocked_of_cofactors(a: &StructureMatrix, h: &[f64]) -> Option<Vec<(usize, i8)>> {
     use crate::feasibility::lp::MARGIN_TOL;
+    use crate::linalg::{MAX_COFACTOR_JOINTS, unit_solutions};
     let (m, n) = (a.m(), a.n());
-    if m != n + 1 || h.len() != m {
+    if m != n + 1 || h.len() != m || n > MAX_COFACTOR_JOINTS {
         return None;
     }
     let top = h.iter().fold(0.0f64, |t, x| t.max(x.abs()));
     let k = h.iter().position(|x| x.abs() == top)?;
-    let h: Vec<f64> = h.iter().map(|x| x / top).collect();
-    let rows: Vec<usize> = (0..m).filter(|&j| j != k).collect();
-    // Bᵀ with B = A without row k: column c of Bᵀ is row rows[c] of A.
-    let bt = nalgebra::DMatrix::from_fn(n, n, |r, c| a.get(rows[c], r));
-    let inverse = bt.try_inverse()?;
+    let mut unit = [0.0f64; MAX_COFACTOR_JOINTS * (MAX_COFACTOR_JOINTS + 1)];
+    let unit = &mut unit[..n * m];
+    if !unit_solutions(a.as_slice(), n, k, unit) {
+        return None;
+    }
     let mut out = Vec::new();
-    for i in 0..n {
-        let mut f0 = vec![0.0; m];
-        for (c, &j) in rows.iter().enumerate() {
-            f0[j] = inverse[(c, i)];
-        }
+    for (i, f0) in unit.chunks_exact(m).enumerate() {
         let size = f0.iter().fold(0.0f64, |t, x| t.max(x.abs()));
         let tol = 1e-9 * size.max(f64::MIN_POSITIVE);
         for sign in [1i8, -1] {
             let s = f64::from(sign);
             let (mut lo, mut hi, mut driven) = (f64::NEG_INFINITY, f64::INFINITY, true);
-            for (f, &hj) in f0.iter().zip(&h) {
+            for (f, &hj) in f0.iter().zip(h) {
                 let c = s * f;
+                let hj = hj / top;
                 if hj.abs() <= MARGIN_TOL {
                     driven &= c >= -tol;
                 } else if hj > 0.0 {
