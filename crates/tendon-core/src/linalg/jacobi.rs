@@ -22,23 +22,13 @@ fn rotated_columns(data: &[f64], m: usize, n: usize) -> Option<Vec<f64>> {
             w[c * m + r] = data[r * n + c];
         }
     }
-    // up to 10 rows a copy of the sweeps for that column length (unrolled, no bounds checks;
-    // the same operations in the same order, so the same values bit for bit)
-    macro_rules! fixed {
-        ($($k:literal)*) => {
-            match m {
-                $($k => sweeps::<$k>(&mut w, m, n),)*
-                _ => sweeps::<0>(&mut w, m, n),
-            }
-        };
-    }
-    fixed!(1 2 3 4 5 6 7 8 9 10).then_some(w)
+    sweeps(&mut w, m, n).then_some(w)
 }
 
-/// Jacobi sweeps over the n columns of `w` (column-major, m rows; `M` = m when not 0) until no
-/// pair needs a rotation (`true`), or [`MAX_SWEEPS`] or a degenerate rotation (`false`).
-fn sweeps<const M: usize>(w: &mut [f64], m: usize, n: usize) -> bool {
-    let m = if M > 0 { M } else { m };
+/// Jacobi sweeps over the n columns of `w` (column-major, m rows) until no pair needs a rotation
+/// (`true`), or [`MAX_SWEEPS`] or a degenerate rotation (`false`). (A copy compiled per column
+/// length executed fewer instructions but took longer.)
+fn sweeps(w: &mut [f64], m: usize, n: usize) -> bool {
     for _ in 0..MAX_SWEEPS {
         let mut rotated = false;
         for p in 0..n {
