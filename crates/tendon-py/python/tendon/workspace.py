@@ -3,7 +3,7 @@
 :func:`workspace` samples the limited scalar joints of a loaded MuJoCo model (a scrambled
 Halton sequence or a grid), reads the structure matrix ``A(q) = −dL/dq`` of its tendons at each
 pose from MuJoCo's own kinematics, and analyses the whole stack at once in Rust
-(``tendon._tendon.analyze_poses``, rayon): per pose the verdict of Ludvig's Definition 1 (rank
+(``tendon._tendon.analyze_poses``, on every core): per pose the verdict of Ludvig's Definition 1 (rank
 ``A = n`` and ``Aᵀh = 0`` for some ``h > 0``), its margin, UD1 and, with tendon force bounds
 ``f_min ≤ f ≤ f_max``, each joint's torque capacity in both directions and whether each required
 torque is reachable. The result is a :class:`WorkspaceReport`.
