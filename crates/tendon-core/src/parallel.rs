@@ -1,10 +1,10 @@
 //! An ordered parallel map on scoped threads in which the calling thread works too.
 //!
 //! Why not rayon's pool for short batches: after the pool has been idle while the caller was
-//! busy (a Python loop, say), waking its sleeping workers from the caller's core was seen to
-//! leave both on one core for the whole of a few-millisecond batch (CPU/wall 1.0 instead of 1.9
-//! on the 2-core machine, in about half of such calls). A fresh thread is placed on the idlest
-//! core when it is spawned, and the caller, already running, takes its share at once.
+//! busy (a Python loop, say), its woken workers were seen to share one core for the whole of a
+//! few-millisecond batch (the measurement: benches/README.md, "Choices these benches settled").
+//! A fresh thread is placed on the idlest core when it is spawned, and the caller, already
+//! running, takes its share at once.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 

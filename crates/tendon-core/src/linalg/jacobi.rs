@@ -26,8 +26,8 @@ fn rotated_columns(data: &[f64], m: usize, n: usize) -> Option<Vec<f64>> {
 }
 
 /// Jacobi sweeps over the n columns of `w` (column-major, m rows) until no pair needs a rotation
-/// (`true`), or [`MAX_SWEEPS`] or a degenerate rotation (`false`). (A copy compiled per column
-/// length executed fewer instructions but took longer.)
+/// (`true`), or [`MAX_SWEEPS`] or a degenerate rotation (`false`). One copy for every column
+/// length (benches/README.md, "Choices these benches settled").
 fn sweeps(w: &mut [f64], m: usize, n: usize) -> bool {
     for _ in 0..MAX_SWEEPS {
         let mut rotated = false;
