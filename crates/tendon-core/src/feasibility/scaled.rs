@@ -9,7 +9,7 @@
 //! of `A`; vectors are mapped back to `A`'s units. When `Â` is a sign matrix up to round-off
 //! (a rescaled normalized structure), it is snapped to it and decided by the exact paths.
 
-use crate::linalg::{Equilibration, equilibrate_row_major};
+use crate::linalg::{Equilibration, equilibrate};
 use crate::matrix::StructureMatrix;
 
 /// Largest distance of an equilibrated entry from ±1 for the matrix to count as a rescaled sign
@@ -31,7 +31,7 @@ impl Scaled {
     /// unscaled.
     pub fn new(a: &StructureMatrix) -> Self {
         let (m, n) = (a.m(), a.n());
-        let scaling = equilibrate_row_major(a.as_slice(), m, n);
+        let scaling = equilibrate(a.as_slice(), m, n);
         let unscaled = |a: &StructureMatrix| Scaled {
             hat: a.clone(),
             scaling: Equilibration {
@@ -42,7 +42,7 @@ impl Scaled {
         if scaling.is_identity() {
             return unscaled(a);
         }
-        let mut hat = scaling.apply_row_major(a.as_slice(), m, n);
+        let mut hat = scaling.apply(a.as_slice(), m, n);
         let near_sign = hat
             .iter()
             .all(|&x| x == 0.0 || (x.abs() - 1.0).abs() <= SNAP_TOL);

@@ -6,6 +6,23 @@
 //! `Aᵀf = e_i` ([`unit_solutions`]) it gives every solution line of Algorithm 2's equations
 //! (the workspace batch's blocked directions).
 
+/// `f::<n>(args)`, the copy of `f` for n joints, n in 1..=[`MAX_COFACTOR_JOINTS`] (checked by
+/// the caller).
+macro_rules! for_joints {
+    ($n:expr, $f:ident($($arg:expr),*)) => {
+        match $n {
+            1 => $f::<1>($($arg),*),
+            2 => $f::<2>($($arg),*),
+            3 => $f::<3>($($arg),*),
+            4 => $f::<4>($($arg),*),
+            5 => $f::<5>($($arg),*),
+            6 => $f::<6>($($arg),*),
+            7 => $f::<7>($($arg),*),
+            _ => $f::<8>($($arg),*),
+        }
+    };
+}
+
 /// Largest n for which [`cofactor_null_vector`] is used (m determinants of n × n cost
 /// O(n⁴); beyond it an LP is cheaper).
 pub const MAX_COFACTOR_JOINTS: usize = 8;
@@ -28,16 +45,7 @@ pub fn cofactor_null_vector_flat(data: &[f64], n: usize) -> Option<Vec<f64>> {
         return None;
     }
     // one monomorphized copy per n: the loops unroll and the minors live on the stack
-    match n {
-        1 => cofactors::<1>(data),
-        2 => cofactors::<2>(data),
-        3 => cofactors::<3>(data),
-        4 => cofactors::<4>(data),
-        5 => cofactors::<5>(data),
-        6 => cofactors::<6>(data),
-        7 => cofactors::<7>(data),
-        _ => cofactors::<8>(data),
-    }
+    for_joints!(n, cofactors(data))
 }
 
 /// [`cofactor_null_vector_flat`] for `N` joints (`data` has (N + 1) · N entries).
@@ -78,16 +86,7 @@ pub fn unit_solutions(data: &[f64], n: usize, k: usize, out: &mut [f64]) -> bool
     if n == 0 || n > MAX_COFACTOR_JOINTS || data.len() != m * n || k >= m || out.len() != n * m {
         return false;
     }
-    match n {
-        1 => unit_solutions_of::<1>(data, k, out),
-        2 => unit_solutions_of::<2>(data, k, out),
-        3 => unit_solutions_of::<3>(data, k, out),
-        4 => unit_solutions_of::<4>(data, k, out),
-        5 => unit_solutions_of::<5>(data, k, out),
-        6 => unit_solutions_of::<6>(data, k, out),
-        7 => unit_solutions_of::<7>(data, k, out),
-        _ => unit_solutions_of::<8>(data, k, out),
-    }
+    for_joints!(n, unit_solutions_of(data, k, out))
 }
 
 /// [`unit_solutions`] for `N` joints.

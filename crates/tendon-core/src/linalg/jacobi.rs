@@ -119,9 +119,7 @@ pub fn smallest_singular_value_jacobi(data: &[f64], rows: usize, cols: usize) ->
         return None;
     }
     let w = rotated_columns(data, rows, cols)?;
-    w.chunks_exact(rows)
-        .map(|c| c.iter().map(|x| x * x).sum::<f64>().sqrt())
-        .min_by(f64::total_cmp)
+    norms(&w, rows, cols).into_iter().min_by(f64::total_cmp)
 }
 
 /// The thin SVD of a tall `j` (m × n, m ≥ n ≥ 1): the singular values, decreasing, and U's

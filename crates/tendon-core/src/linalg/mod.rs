@@ -25,4 +25,4 @@ pub use rank::{
     RELATIVE, column_basis, null_space, pseudo_inverse, rank, rank_of_singular_values,
     rank_tolerance,
 };
-pub use scaling::{Equilibration, equilibrate, equilibrate_row_major};
+pub use scaling::{Equilibration, equilibrate};

@@ -34,19 +34,12 @@ impl Equilibration {
         self.rows.iter().chain(&self.cols).all(|&d| d == 1.0)
     }
 
-    /// `Â = D_r A D_c`.
-    pub fn apply(&self, a: &DMatrix<f64>) -> DMatrix<f64> {
-        let (m, n) = a.shape();
-        let data: Vec<f64> = a.transpose().as_slice().to_vec();
-        DMatrix::from_row_slice(m, n, &self.apply_row_major(&data, m, n))
-    }
-
     /// `Â = D_r A D_c` of the row-major m × n entries `data` (row-major). When every entry and
     /// factor lies within 2^±300, `d_r · a · d_c` as products (no intermediate can leave the
     /// normal range); otherwise `a · 2^(log₂ d_r + log₂ d_c)`, which cannot overflow or
     /// underflow on the way when the factors are far apart (the product of all three is of
     /// order 1 for an equilibrated entry).
-    pub fn apply_row_major(&self, data: &[f64], m: usize, n: usize) -> Vec<f64> {
+    pub fn apply(&self, data: &[f64], m: usize, n: usize) -> Vec<f64> {
         debug_assert_eq!(data.len(), m * n);
         let safe = |x: f64| x == 0.0 || (SAFE_LOW..=SAFE_HIGH).contains(&x.abs());
         let mut out = Vec::with_capacity(m * n);
@@ -79,69 +72,63 @@ impl Equilibration {
 const SAFE_LOW: f64 = 4.909093465297727e-91;
 const SAFE_HIGH: f64 = 2.037035976334486e90;
 
-/// The geometric-mean equilibration of `a` (see the module docs). Zero rows and columns get
-/// factor 1.
-pub fn equilibrate(a: &DMatrix<f64>) -> Equilibration {
-    let (m, n) = a.shape();
-    let data: Vec<f64> = a.transpose().as_slice().to_vec();
-    equilibrate_row_major(&data, m, n)
+/// Per row and per column of a matrix: the count of nonzero entries and the sum of their
+/// log₂|a|.
+struct LogSums {
+    row_count: Vec<usize>,
+    row_sum: Vec<f64>,
+    col_count: Vec<usize>,
+    col_sum: Vec<f64>,
 }
 
-/// [`equilibrate`] of the row-major m × n entries `data`. A matrix without zero entries (one
-/// block) has the solution in closed form, `γ_j = (cs₀ − cs_j)/m` (`cs_j` = Σ_i log₂|a_ij|,
-/// γ₀ = 0 pinned) and ρ as below; others go through the normal equations.
-pub fn equilibrate_row_major(data: &[f64], m: usize, n: usize) -> Equilibration {
+impl LogSums {
+    fn new(data: &[f64], m: usize, n: usize) -> LogSums {
+        let mut s = LogSums {
+            row_count: vec![0; m],
+            row_sum: vec![0.0; m],
+            col_count: vec![0; n],
+            col_sum: vec![0.0; n],
+        };
+        for i in 0..m {
+            for j in 0..n {
+                let v = data[i * n + j];
+                if v != 0.0 {
+                    let l = v.abs().log2();
+                    s.row_count[i] += 1;
+                    s.row_sum[i] += l;
+                    s.col_count[j] += 1;
+                    s.col_sum[j] += l;
+                }
+            }
+        }
+        s
+    }
+}
+
+/// The geometric-mean equilibration (see the module docs) of the row-major m × n entries
+/// `data`. Zero rows and columns get factor 1. A matrix without zero entries (one block) has γ
+/// in closed form, `γ_j = (cs₀ − cs_j)/m` (`cs_j` = Σ_i log₂|a_ij|, γ₀ = 0 pinned); others go
+/// through the normal equations. Then `ρ_i = (−rs_i − Σ_{j ∈ i} γ_j)/c_i`.
+pub fn equilibrate(data: &[f64], m: usize, n: usize) -> Equilibration {
     debug_assert_eq!(data.len(), m * n);
-    if m > 0 && n > 0 && data.iter().all(|&x| x != 0.0) {
-        // rows, cols: Σ log₂|a| of each row and column, then the exponents, then the factors
-        let mut rows = vec![0.0; m];
-        let mut cols = vec![0.0; n];
-        for (row, rs) in data.chunks_exact(n).zip(&mut rows) {
-            for (x, cs) in row.iter().zip(&mut cols) {
-                let l = x.abs().log2();
-                *rs += l;
-                *cs += l;
-            }
-        }
-        let first = cols[0];
-        for g in &mut cols {
-            *g = (first - *g) / m as f64;
-        }
-        let sum: f64 = cols.iter().sum();
-        for r in &mut rows {
-            *r = (-*r - sum) / n as f64;
-        }
-        for x in rows.iter_mut().chain(&mut cols) {
-            *x = x.exp2();
-        }
-        return Equilibration { rows, cols };
-    }
     let nonzero = |i: usize, j: usize| data[i * n + j] != 0.0;
-    // Row sums: count and Σ log₂|a| of the nonzero entries.
-    let mut row_count = vec![0usize; m];
-    let mut row_sum = vec![0.0; m];
-    let mut col_count = vec![0usize; n];
-    let mut col_sum = vec![0.0; n];
-    for i in 0..m {
-        for j in 0..n {
-            let v = data[i * n + j];
-            if v != 0.0 {
-                let l = v.abs().log2();
-                row_count[i] += 1;
-                row_sum[i] += l;
-                col_count[j] += 1;
-                col_sum[j] += l;
-            }
-        }
-    }
-    let gamma = normal_equations(data, m, n, &row_count, &row_sum, &col_count, &col_sum);
+    let sums = LogSums::new(data, m, n);
+    let gamma: Vec<f64> = if m > 0 && sums.row_count.iter().all(|&c| c == n) {
+        let first = sums.col_sum.first().copied().unwrap_or(0.0);
+        sums.col_sum
+            .iter()
+            .map(|cs| (first - cs) / m as f64)
+            .collect()
+    } else {
+        normal_equations(data, m, n, &sums)
+    };
     let rho: Vec<f64> = (0..m)
         .map(|i| {
-            if row_count[i] == 0 {
+            if sums.row_count[i] == 0 {
                 return 0.0;
             }
             let sum: f64 = (0..n).filter(|&j| nonzero(i, j)).map(|j| gamma[j]).sum();
-            (-row_sum[i] - sum) / row_count[i] as f64
+            (-sums.row_sum[i] - sum) / sums.row_count[i] as f64
         })
         .collect();
     Equilibration {
@@ -150,17 +137,14 @@ pub fn equilibrate_row_major(data: &[f64], m: usize, n: usize) -> Equilibration 
     }
 }
 
-/// γ of [`equilibrate_row_major`] from the normal equations, given the rows' and columns'
-/// nonzero counts and sums of log₂|a|.
-fn normal_equations(
-    data: &[f64],
-    m: usize,
-    n: usize,
-    row_count: &[usize],
-    row_sum: &[f64],
-    col_count: &[usize],
-    col_sum: &[f64],
-) -> Vec<f64> {
+/// γ of [`equilibrate`] from the normal equations.
+fn normal_equations(data: &[f64], m: usize, n: usize, sums: &LogSums) -> Vec<f64> {
+    let LogSums {
+        row_count,
+        row_sum,
+        col_count,
+        col_sum,
+    } = sums;
     let nonzero = |i: usize, j: usize| data[i * n + j] != 0.0;
     // Normal equations: row i: c_i ρ_i + Σ_{j ∈ i} γ_j = −rs_i; column j: Σ_{i ∋ j} ρ_i +
     // c_j γ_j = −cs_j. Eliminate ρ_i = (−rs_i − Σ_{j ∈ i} γ_j)/c_i:
@@ -243,28 +227,24 @@ mod tests {
 
     #[test]
     fn sign_matrices_are_left_alone() {
-        let a = DMatrix::from_row_slice(3, 2, &[1.0, 1.0, -1.0, 1.0, 0.0, -1.0]);
-        let eq = equilibrate(&a);
+        let a = [1.0, 1.0, -1.0, 1.0, 0.0, -1.0];
+        let eq = equilibrate(&a, 3, 2);
         assert!(eq.is_identity(), "{eq:?}");
-        assert_eq!(eq.apply(&a), a);
+        assert_eq!(eq.apply(&a, 3, 2), a);
     }
 
     /// Scaled rows and columns of a sign matrix come back to it; the factors undo the scales.
     #[test]
     fn scaled_matrices_come_back() {
-        let base = DMatrix::from_row_slice(
-            4,
-            3,
-            &[
-                1.0, 0.0, -1.0, -1.0, 1.0, 0.0, 0.0, -1.0, 1.0, 1.0, 1.0, 1.0,
-            ],
-        );
+        let base = [
+            1.0, 0.0, -1.0, -1.0, 1.0, 0.0, 0.0, -1.0, 1.0, 1.0, 1.0, 1.0,
+        ];
         let p = [1e9, 3e-7, 2.5, 1e-9];
         let q = [1e12, 7e-3, 4e8];
-        let a = DMatrix::from_fn(4, 3, |i, j| p[i] * base[(i, j)] * q[j]);
-        let hat = equilibrate(&a).apply(&a);
+        let a: Vec<f64> = (0..12).map(|k| p[k / 3] * base[k] * q[k % 3]).collect();
+        let hat = equilibrate(&a, 4, 3).apply(&a, 4, 3);
         for (x, y) in hat.iter().zip(base.iter()) {
-            assert!((x - y).abs() <= 1e-12, "{hat} vs {base}");
+            assert!((x - y).abs() <= 1e-12, "{hat:?} vs {base:?}");
         }
     }
 
@@ -272,20 +252,22 @@ mod tests {
     /// columns keep factor 1.
     #[test]
     fn blocks_and_empty_lines() {
-        let a = DMatrix::from_row_slice(3, 3, &[4.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1e-6, 0.0]);
-        let eq = equilibrate(&a);
-        let hat = eq.apply(&a);
-        assert!((hat[(0, 0)] - 1.0).abs() < 1e-12 && (hat[(2, 1)] - 1.0).abs() < 1e-12);
+        let a = [4.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1e-6, 0.0];
+        let eq = equilibrate(&a, 3, 3);
+        let hat = eq.apply(&a, 3, 3);
+        assert!((hat[0] - 1.0).abs() < 1e-12 && (hat[7] - 1.0).abs() < 1e-12);
         assert_eq!((eq.rows[1], eq.cols[2]), (1.0, 1.0));
     }
 
     /// The example of issue 14: a joint with radii 1e12 times the other's.
     #[test]
     fn the_issue_example() {
-        let a = DMatrix::from_row_slice(3, 2, &[1e12, 1.0, -1e12, 1.0, 0.0, -1.0]);
-        let hat = equilibrate(&a).apply(&a);
-        let eq7 = DMatrix::from_row_slice(3, 2, &[1.0, 1.0, -1.0, 1.0, 0.0, -1.0]);
-        assert!((hat - eq7).abs().max() < 1e-12);
+        let a = [1e12, 1.0, -1e12, 1.0, 0.0, -1.0];
+        let hat = equilibrate(&a, 3, 2).apply(&a, 3, 2);
+        let eq7 = [1.0, 1.0, -1.0, 1.0, 0.0, -1.0];
+        for (x, y) in hat.iter().zip(&eq7) {
+            assert!((x - y).abs() < 1e-12, "{hat:?}");
+        }
     }
 
     proptest::proptest! {
@@ -304,23 +286,13 @@ mod tests {
                     if rng.random_bool(0.5) { x } else { -x }
                 })
                 .collect();
-            let eq = equilibrate_row_major(&data, m, n);
-            let (mut rc, mut rs, mut cc, mut cs) = (vec![0; m], vec![0.0; m], vec![0; n], vec![0.0; n]);
-            for i in 0..m {
-                for j in 0..n {
-                    let l = data[i * n + j].abs().log2();
-                    rc[i] += 1;
-                    rs[i] += l;
-                    cc[j] += 1;
-                    cs[j] += l;
-                }
-            }
-            let gamma = normal_equations(&data, m, n, &rc, &rs, &cc, &cs);
+            let eq = equilibrate(&data, m, n);
+            let gamma = normal_equations(&data, m, n, &LogSums::new(&data, m, n));
             for (g, d) in gamma.iter().zip(&eq.cols) {
                 proptest::prop_assert!((g - d.log2()).abs() <= 1e-9 * (1.0 + g.abs()), "{gamma:?} vs {:?}", eq.cols);
             }
             // Â's rows and columns have log-means 0
-            let hat = eq.apply_row_major(&data, m, n);
+            let hat = eq.apply(&data, m, n);
             for i in 0..m {
                 let mean: f64 = (0..n).map(|j| hat[i * n + j].abs().log2()).sum::<f64>() / n as f64;
                 proptest::prop_assert!(mean.abs() < 1e-9, "row {i}: {mean}");
@@ -335,11 +307,10 @@ mod tests {
     /// Factors beyond 2^±300 take the logarithmic path: no overflow on the way.
     #[test]
     fn extreme_factors_do_not_overflow() {
-        let a = DMatrix::from_row_slice(2, 2, &[1e300, 1e-300, 1e-300, 1.0]);
-        let eq = equilibrate(&a);
-        let hat = eq.apply(&a);
-        assert!(hat.iter().all(|x| x.is_finite() && *x != 0.0), "{hat}");
+        let a = [1e300, 1e-300, 1e-300, 1.0];
+        let hat = equilibrate(&a, 2, 2).apply(&a, 2, 2);
+        assert!(hat.iter().all(|x| x.is_finite() && *x != 0.0), "{hat:?}");
         let prod: f64 = hat.iter().map(|x| x.abs().log2()).sum();
-        assert!(prod.abs() < 1e-6, "{hat}");
+        assert!(prod.abs() < 1e-6, "{hat:?}");
     }
 }

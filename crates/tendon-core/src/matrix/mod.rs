@@ -81,49 +81,20 @@ impl StructureMatrix {
 
     /// As [`from_rows`](Self::from_rows), naming `source_name` in error messages.
     pub fn from_rows_named(rows: &[Vec<f64>], source_name: &str) -> Result<Self> {
-        if rows.is_empty() {
-            return Err(TendonError::Empty {
+        let n = rows.first().map_or(0, Vec::len);
+        // the rows up to the first of another length: a non-finite entry before it is named
+        // first, as when reading row by row
+        let even = rows.iter().position(|r| r.len() != n).unwrap_or(rows.len());
+        let a = Self::from_row_major_named(even, n, rows[..even].concat(), source_name)?;
+        match rows.get(even) {
+            Some(row) => Err(TendonError::Ragged {
                 source_name: source_name.into(),
-                message: "no rows (tendons)".into(),
-            });
+                row: even + 1,
+                expected: n,
+                found: row.len(),
+            }),
+            None => Ok(a),
         }
-        let n = rows[0].len();
-        if n == 0 {
-            return Err(TendonError::Empty {
-                source_name: source_name.into(),
-                message: "row 1 has no entries (joints)".into(),
-            });
-        }
-        let mut data = Vec::with_capacity(rows.len() * n);
-        for (j, row) in rows.iter().enumerate() {
-            if row.len() != n {
-                return Err(TendonError::Ragged {
-                    source_name: source_name.into(),
-                    row: j + 1,
-                    expected: n,
-                    found: row.len(),
-                });
-            }
-            for (i, &v) in row.iter().enumerate() {
-                if !v.is_finite() {
-                    return Err(TendonError::NonFinite {
-                        source_name: source_name.into(),
-                        row: j + 1,
-                        col: i + 1,
-                        value: format!("{v}"),
-                    });
-                }
-                data.push(v);
-            }
-        }
-        Ok(StructureMatrix {
-            m: rows.len(),
-            n,
-            data,
-            name: None,
-            joint_names: None,
-            tendon_names: None,
-        })
     }
 
     /// Builds from an nalgebra matrix (m×n), rejecting empty and non-finite input.
@@ -135,8 +106,13 @@ impl StructureMatrix {
     /// Builds from `m · n` row-major entries (row j = tendon j), rejecting an empty shape, a
     /// wrong count and non-finite entries (named by row and column, as [`from_rows`](Self::from_rows)).
     pub fn from_row_major(m: usize, n: usize, data: Vec<f64>) -> Result<Self> {
+        Self::from_row_major_named(m, n, data, "<input>")
+    }
+
+    /// As [`from_row_major`](Self::from_row_major), naming `source_name` in error messages.
+    fn from_row_major_named(m: usize, n: usize, data: Vec<f64>, source_name: &str) -> Result<Self> {
         let empty = |message: &str| TendonError::Empty {
-            source_name: "<input>".into(),
+            source_name: source_name.into(),
             message: message.into(),
         };
         if m == 0 {
@@ -154,7 +130,7 @@ impl StructureMatrix {
         }
         if let Some(k) = data.iter().position(|v| !v.is_finite()) {
             return Err(TendonError::NonFinite {
-                source_name: "<input>".into(),
+                source_name: source_name.into(),
                 row: k / n + 1,
                 col: k % n + 1,
                 value: format!("{}", data[k]),

@@ -85,6 +85,12 @@ pub fn blocked_of_cofactors(a: &StructureMatrix, h: &[f64]) -> Option<Vec<(usize
     }
     let top = h.iter().fold(0.0f64, |t, x| t.max(x.abs()));
     let k = h.iter().position(|x| x.abs() == top)?;
+    // h scaled to ‖h‖∞ = 1, once for the 2n directions
+    let mut unit_h = [0.0f64; MAX_COFACTOR_JOINTS + 1];
+    for (u, x) in unit_h.iter_mut().zip(h) {
+        *u = x / top;
+    }
+    let h = &unit_h[..m];
     let mut unit = [0.0f64; MAX_COFACTOR_JOINTS * (MAX_COFACTOR_JOINTS + 1)];
     let unit = &mut unit[..n * m];
     if !unit_solutions(a.as_slice(), n, k, unit) {
@@ -99,7 +105,6 @@ pub fn blocked_of_cofactors(a: &StructureMatrix, h: &[f64]) -> Option<Vec<(usize
             let (mut lo, mut hi, mut driven) = (f64::NEG_INFINITY, f64::INFINITY, true);
             for (f, &hj) in f0.iter().zip(h) {
                 let c = s * f;
-                let hj = hj / top;
                 if hj.abs() <= MARGIN_TOL {
                     driven &= c >= -tol;
                 } else if hj > 0.0 {
