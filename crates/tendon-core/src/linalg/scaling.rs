@@ -89,15 +89,21 @@ impl LogSums {
             col_count: vec![0; n],
             col_sum: vec![0.0; n],
         };
-        for i in 0..m {
-            for j in 0..n {
-                let v = data[i * n + j];
+        if n == 0 {
+            return s;
+        }
+        let rows = data
+            .chunks_exact(n)
+            .zip(&mut s.row_count)
+            .zip(&mut s.row_sum);
+        for ((row, rc), rs) in rows {
+            for ((&v, cc), cs) in row.iter().zip(&mut s.col_count).zip(&mut s.col_sum) {
                 if v != 0.0 {
                     let l = v.abs().log2();
-                    s.row_count[i] += 1;
-                    s.row_sum[i] += l;
-                    s.col_count[j] += 1;
-                    s.col_sum[j] += l;
+                    *rc += 1;
+                    *rs += l;
+                    *cc += 1;
+                    *cs += l;
                 }
             }
         }
@@ -122,19 +128,26 @@ pub fn equilibrate(data: &[f64], m: usize, n: usize) -> Equilibration {
     } else {
         normal_equations(data, m, n, &sums)
     };
-    let rho: Vec<f64> = (0..m)
-        .map(|i| {
-            if sums.row_count[i] == 0 {
-                return 0.0;
+    // a full row's Σ γ_j is the same for every such row
+    let full: f64 = gamma.iter().sum();
+    let mut rows: Vec<f64> = (0..m)
+        .map(|i| match sums.row_count[i] {
+            0 => 0.0,
+            c => {
+                let sum = if c == n {
+                    full
+                } else {
+                    (0..n).filter(|&j| nonzero(i, j)).map(|j| gamma[j]).sum()
+                };
+                (-sums.row_sum[i] - sum) / c as f64
             }
-            let sum: f64 = (0..n).filter(|&j| nonzero(i, j)).map(|j| gamma[j]).sum();
-            (-sums.row_sum[i] - sum) / sums.row_count[i] as f64
         })
         .collect();
-    Equilibration {
-        rows: rho.iter().map(|&x| x.exp2()).collect(),
-        cols: gamma.iter().map(|&x| x.exp2()).collect(),
+    let mut cols = gamma;
+    for x in rows.iter_mut().chain(&mut cols) {
+        *x = x.exp2();
     }
+    Equilibration { rows, cols }
 }
 
 /// γ of [`equilibrate`] from the normal equations.
